@@ -526,6 +526,122 @@ assumptions:
       Metop TLE notes) and their along-track error grows by 0.5-2 km a day (operators' notes): 5 km
       along track is a TLE a few days old.
 
+  # ------------------------------------------------------------------ actuator and sensor errors, orbit
+  - id: A-RW-FRIC
+    name: Coulomb friction left on each wheel after its speed loop
+    path: spacecraft.wheel_coulomb_friction
+    value: 0.002 mNm
+    range: [0 mNm, 0.02 mNm]
+    basis: hardware
+    source: >-
+      Ours: a bearing friction of ~20 uNm (1 % of the 2 mNm maximum torque; no figure of the
+      Sinclair/SFL 30 mNms wheel was found) of which the wheel's own speed loop compensates ~90 %.
+    rationale: >-
+      From a perfect speed loop to none at all (the whole 20 uNm reaches the body; the paper's PD
+      law then keeps a standing error of friction over k_p).
+
+  - id: A-RW-VISC
+    name: viscous friction left on each wheel
+    path: spacecraft.wheel_viscous_friction
+    value: 2e-9 N m s/rad
+    range: [0 N m s/rad, 1e-7 N m s/rad]
+    basis: hardware
+    source: >-
+      Ours: 10 % residual of an assumed 2e-8 N m s/rad (1.2 uNm at 5,600 rpm); no wheel data.
+    rationale: >-
+      From none to 60 uNm at a full wheel, the drag of an uncompensated small wheel.
+
+  - id: A-RW-SCALE
+    name: wheel torque scale error (1 sigma, per wheel and case)
+    path: spacecraft.wheel_torque_scale_sigma
+    value: 0.01
+    range: [0.0, 0.05]
+    basis: hardware
+    source: >-
+      Ours: motor torque constant and current-sense error of a small wheel drive.
+    rationale: >-
+      Typical 0.5-5 % for open-loop torque command of a brushless wheel.
+
+  - id: A-RW-TILT
+    name: wheel spin-axis misalignment (1 sigma per axis)
+    path: spacecraft.wheel_misalignment_sigma
+    value: 0.2 deg
+    range: [0 deg, 0.5 deg]
+    basis: hardware
+    source: >-
+      Ours: mounting tolerance of a tray-mounted wheel.
+    rationale: >-
+      0.1-0.5 deg is the usual mechanical tolerance without alignment measurement.
+
+  - id: A-MTQ-SCALE
+    name: torquer dipole scale error (1 sigma, per coil and case)
+    path: spacecraft.magnetorquer_scale_sigma
+    value: 0.05
+    range: [0.0, 0.1]
+    basis: hardware
+    source: >-
+      Ours: coil resistance with temperature under voltage drive, area and turns.
+    rationale: >-
+      2-10 % is typical of panel coils driven without current feedback.
+
+  - id: A-MTQ-TILT
+    name: torquer triad misalignment (1 sigma per off-diagonal element)
+    path: spacecraft.magnetorquer_misalignment_sigma
+    value: 1 deg
+    range: [0 deg, 2 deg]
+    basis: hardware
+    source: >-
+      Ours: panel-mounted coils.
+    rationale: >-
+      0.5-2 deg for coils wound on or glued to panels.
+
+  - id: A-SS-SCALE
+    name: Sun-sensor focal-plane scale error (1 sigma, per sensor and case)
+    path: sensors.sun_sensors.scale_factor_sigma
+    value: 0.01
+    range: [0.0, 0.03]
+    basis: hardware
+    source: >-
+      Ours: pinhole height over the detector, calibration residual.
+    rationale: >-
+      A well calibrated sensor to an uncalibrated 3 % (0.9 deg at 45 deg off-axis).
+
+  - id: A-MAG-SCALE
+    name: magnetometer scale-factor error (1 sigma per axis)
+    path: sensors.magnetometer.scale_factor_sigma
+    value: 0.005
+    range: [0.0, 0.02]
+    basis: literature
+    source: >-
+      Ours, for a calibrated magnetometer (Springmann & Cutler 2012's linear model).
+    rationale: >-
+      From perfect calibration to the 2 % of an uncalibrated magnetoresistive sensor.
+
+  - id: A-MAG-TILT
+    name: magnetometer misalignment and non-orthogonality (1 sigma per off-diagonal element)
+    path: sensors.magnetometer.misalignment_sigma
+    value: 0.2 deg
+    range: [0 deg, 1 deg]
+    basis: literature
+    source: >-
+      Ours, for a calibrated boom magnetometer (Springmann & Cutler 2012).
+    rationale: >-
+      A boom that deploys to 1 deg is the pessimistic end.
+
+  - id: A-ORB-LTAN
+    name: local time of the ascending node
+    path: orbit.ltan
+    value: 2.35 h
+    range: [1.5 h, 3.5 h]
+    basis: literature
+    scenarios: [pointing_mc, detumble_mc]
+    source: >-
+      Ours: the paper gives no node; 2.35 h is the mean local time of the ascending node of NORAD
+      40020 in its element set of 2025-05-13 (gnbverify/data), eleven years after launch.
+    rationale: >-
+      The paper's orbit is not Sun-synchronous (J2 turns its node 0.94 deg/day against the Sun's
+      0.99): the local time drifts about 0.2 h a month, so any value over the two years.
+
   # ------------------------------------------------------------------ requirement readings
   - id: A-REQ-DET-HMAX
     name: absorbable momentum that counts as detumbled
@@ -615,3 +731,28 @@ assumptions:
       Ours: ECSS-E-ST-60-10C AKE at the 99.73 % (3 sigma) level of the time in TRACK.
     rationale: >-
       From a 2 sigma reading to the largest sample.
+
+  - id: A-REQ-PNT-ACQ
+    name: acquisition allowance after each target switch (pointing)
+    requirement: ADCS-PNT-001
+    path: params.acquisition
+    value: 10 min
+    range: [5 min, 30 min]
+    basis: design_choice
+    source: >-
+      Ours: the paper gives the 1 deg bound without saying from when; 10 min covers a 180 deg slew
+      at the 1 deg/s limit plus settling.
+    rationale: >-
+      From a slew with no settling margin to half of the time a target is observable.
+
+  - id: A-REQ-AD-ACQ
+    name: acquisition allowance after each target switch (determination)
+    requirement: ADCS-AD-001
+    path: params.acquisition
+    value: 10 min
+    range: [5 min, 30 min]
+    basis: design_choice
+    source: >-
+      Ours, as ADCS-PNT-001 (A-REQ-PNT-ACQ).
+    rationale: >-
+      As A-REQ-PNT-ACQ.
