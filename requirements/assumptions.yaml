@@ -634,7 +634,7 @@ assumptions:
     value: 2.35 h
     range: [1.5 h, 3.5 h]
     basis: literature
-    scenarios: [pointing_mc, detumble_mc]
+    scenarios: [pointing_mc, multi_target_mc, detumble_mc]
     source: >-
       Ours: the paper gives no node; 2.35 h is the mean local time of the ascending node of NORAD
       40020 in its element set of 2025-05-13 (gnbverify/data), eleven years after launch.

@@ -1,5 +1,6 @@
 """Files of one simulated case: the time-series table (CSV, and Parquet when pyarrow is installed),
-the mode transitions, the per-mode running extremes and the target schedule (the checks read
+the mode transitions, the per-mode running extremes and the target schedule (with a planned
+schedule's imaging windows) (the checks read
 both), the case's provenance (``case.json``) and PNG plots matching the paper's figures, each
 shaded by flight-software mode; :func:`load_case` reads a written case back, so every check
 evaluates on it as on the simulated case."""

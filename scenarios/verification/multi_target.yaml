@@ -1,17 +1,24 @@
 # Verification scenario: two targets in every orbit (seed paper, section Re-Pointing).
 #
-# Tania Australis and then Alpha Circini in each orbit, at the times of a schedule planned for
-# this orbit geometry (the paper's orbit, node 0 deg, phase 0 deg, at the epoch). Imaging needs
-# the target observable and the star tracker clear of the Earth; for both targets that holds
-# from about 37 to 68 min of each orbit, so the plan slews to Tania Australis at 20 min of each
-# orbit (tracking by 37 min) and hands over to Alpha Circini at 52 min. The geometry is fixed, as
-# an operations plan is made for a known geometry; the initial state, the residual dipole and the
-# sensor noise are dispersed. Like pointing.yaml it starts after detumbling with the star
-# tracker running. Orbits are counted from 30 min (as in ADCS-OBS-002), three of them.
+# The targets are the planner's candidates (schedule: planned, gnbverify/planning): for each case's
+# geometry it finds, per orbit, when each target can be imaged (camera line of sight 100 km above
+# the limb, camera Sun exclusion, star tracker available at the attitude the target needs) and
+# schedules the slots: the most distinct targets with a 15 min window starting in the orbit, each
+# window after the slew at the rate limit, the settling and the 10 min acquisition allowance of
+# ADCS-PNT-001. Orbits are counted from 30 min (planner.orbits_from = ADCS-OBS-002's start);
+# the run lasts three of them plus 27 min, so a window starting late in the third can finish (its
+# acquisition allowance, 15 min and the planner's 1 min margin).
+# The geometry is the mission's: the real orbit's local time of the node, the epoch (the season)
+# over a year and the phase over the orbit, with the initial state, the inertia, the residual dipole
+# and the per-case sensor and actuator errors, so ADCS-OBS-002 says what a planner achieves over
+# the mission's geometries. Like pointing.yaml it starts after detumbling with the star tracker
+# running.
 id: multi_target_mc
-description: Tania Australis then Alpha Circini in each of 3 orbits, fixed geometry, Monte Carlo over state
-epoch: 2024-03-20T00:00:00
-duration: 325 min
+description: Planned schedule of Tania Australis and Alpha Circini over 3 orbits, Monte Carlo over geometry and state
+epoch: 2025-05-13T00:00:00
+duration: 352 min
+orbit:
+  ltan: 2.35 h     # local time of the ascending node of NORAD 40020 (BRITE), its 2025-05-13 element set
 flight_software:
   initial_mode: acquire
 sensors:
@@ -19,26 +26,28 @@ sensors:
     startup_time: 0 s
 steps:
   log: 5 s
+schedule: planned
+planner: {orbits_from: 30 min}
 targets:
-  - {name: Tania Australis, start: 0 min}
-  - {name: Alpha Circini, start: 52 min}
-  - {name: Tania Australis, start: 118.18 min}
-  - {name: Alpha Circini, start: 150.18 min}
-  - {name: Tania Australis, start: 216.36 min}
-  - {name: Alpha Circini, start: 248.36 min}
+  - name: Tania Australis
+  - name: Alpha Circini
 sweep:
   seed: 2
   monte_carlo:
     cases: {quick: 2, full: 852}    # full: zero-failure count for 99.73 % / 90 % (Hanson & Beard)
     dispersions:          # the dispersion catalogue: every entry with its source or reasoning
-      # The geometry (epoch, node) stays fixed here while the schedule above is a fixed plan for it;
-      # with a planned schedule the season goes in as in pointing.yaml (orbit.ltan: 2.35 h, epoch
-      # uniform over a year).
       - path: initial.quaternion   # after detumbling the attitude is anything
         distribution: uniform_rotation
       - path: initial.rate         # up to the flight software's detumble exit rate
         distribution: uniform_on_sphere
         magnitude: ["0 deg/s", "0.2 deg/s"]
+      - path: epoch              # the season: a year of dates centred on the real element set's (2025-05-13),
+        distribution: uniform    # at the real orbit's local time of the node (orbit.ltan above), instead of
+        half_width: 182.625 day  # one equinox with the node over the whole circle
+      - path: orbit.true_anomaly  # where in the orbit the phase starts: any
+        distribution: uniform
+        low: 0 deg
+        high: 360 deg
       - path: spacecraft.inertia_kg_m2   # truth only: the flight software keeps the nominal tensor
         distribution: inertia
         moment_sigma: 0.05       # 5 % per principal moment, 1 sigma: the paper's tensor (Johnston-Lemke 2011) is a
