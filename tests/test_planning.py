@@ -314,3 +314,30 @@ def test_planning_reads_nothing_of_the_simulation():
     for module in (m for m in graph if m.startswith("gnbverify.planning")):
         assert not {m for m in graph[module] if m.startswith(("gnbverify.simulation", "gnbverify.execution"))}, module
     assert "gnbverify.planning.scheduler" in graph["gnbverify.simulation.build"]
+
+
+def test_dispersed_planner_options_reach_the_plan(tmp_path):
+    """A sweep over the planner's own options (margin, settling): each case's plan runs with the
+    drawn values, read back from the built case as every dispersion is (the runner refuses a case
+    whose draw did not reach the model)."""
+    from ruamel.yaml import YAML
+
+    from gnbverify.execution.plan import expand
+    from gnbverify.execution.runner import parameter_mismatches
+    from gnbverify.execution.scenarios import load_scenarios
+
+    data, _ = load_yaml(MULTI)
+    data["duration"] = "120 min"
+    data["sweep"] = {"seed": 5, "monte_carlo": {"cases": {"quick": 2, "full": 2}, "dispersions": [
+        {"path": "planner.margin", "distribution": "uniform", "low": "30 s", "high": "90 s"},
+        {"path": "planner.settle", "distribution": "uniform", "low": "30 s", "high": "120 s"}]}}
+    (tmp_path / "mt").mkdir()
+    with open(tmp_path / "mt" / "mt.yaml", "w") as stream:
+        YAML(typ="safe", pure=True).dump(data, stream)
+    drawn = []
+    for spec, sc in expand(load_scenarios([tmp_path / "mt"])["multi_target_mc"], "quick"):
+        built = built_parameters(build_case(sc, seed=spec.seed))
+        assert parameter_mismatches(spec.drawn, built) == []
+        assert built["planner.margin"] == pytest.approx(spec.drawn["planner.margin"])
+        drawn.append(spec.drawn["planner.settle"])
+    assert drawn[0] != drawn[1]
