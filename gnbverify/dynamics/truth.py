@@ -21,8 +21,8 @@ every step), dipole to +-``dipole_max`` per axis.
 
 Kernel inputs (built by :class:`TruthModel`): ``flags`` (int, bit mask of ``FLAG_*``: models
 on/off, the shadow model), ``params`` (a :data:`TRUTH_PARAMS` record), ``eph``
-(:class:`~gnbverify.environment.tables.Ephemeris`, the Sun, Moon, GMST and IGRF dipole tabulated
-over the run) and ``atm`` (:class:`~gnbverify.orbit.accelerations.AtmosphereTable`, the density
+(:class:`~gnbverify.environment.tables.Ephemeris`, the Sun, Moon and GMST tabulated over the run;
+the field comes from the IGRF record in ``params``) and ``atm`` (:class:`~gnbverify.orbit.accelerations.AtmosphereTable`, the density
 against altitude; the exponential model by default). A derivative evaluation reports what it applied in a :data:`DIAGNOSTICS` record.
 
 Many cases are run by calling the per-case kernels once per case (all parameters are per-case
