@@ -291,7 +291,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
 def cmd_list(args: argparse.Namespace) -> int:
     """``gnbverify list``: one line per requirement."""
     from .execution.harness import load_configuration
-    from .execution.plan import case_count
+    from .execution.plan import case_count, grid_points, mc_cases
 
     requirements, sources = load_configuration(args.paths, args.scenarios or ["scenarios"])
     for r in requirements:
@@ -304,7 +304,12 @@ def cmd_list(args: argparse.Namespace) -> int:
         if not r.active:
             print(f"{c.id:<14} {c.level:<6} {c.status:<8} {c.text}{parent}")
             continue
-        n = {p: sum(case_count(sources[s].scenario, p) for s in c.scenarios) for p in ("quick", "full")}
+        if r.check.aggregate:  # per epoch, the epochs' count known once the life is propagated
+            per = {p: sum(min(r.params.cases(p), mc_cases(sources[s].scenario, p)) * len(grid_points(sources[s].scenario))
+                          for s in c.scenarios) for p in ("quick", "full")}
+            n = {p: f"{per[p]} per epoch" for p in per}
+        else:
+            n = {p: sum(case_count(sources[s].scenario, p) for s in c.scenarios) for p in ("quick", "full")}
         crit = "" if c.criterion is None else f" P={c.criterion.probability:g} C={c.criterion.confidence:g}"
         params = " ".join(f"{k}={_yaml_value(v)}" for k, v in c.params.items())
         print(f"{c.id:<14} {c.level:<6} {c.check}({params}) {r.check.compare} {c.threshold}{crit}  "

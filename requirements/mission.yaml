@@ -128,7 +128,33 @@ requirements:
     level: shall
     source: seed paper, Mission Requirements, item 5
     method: analysis
-    status: reserved
     rationale: >-
-      Reserved for the lifetime analysis (its own issue: long-arc orbit propagation, momentum
-      build-up and actuator duty over 2 years); not verified by these scenario sweeps.
+      Two years of attitude at 0.1 s cannot be simulated, nor need they be: the imaging, pointing
+      and determination requirements (ADCS-OBS-001/-002, ADCS-PNT-001/-002, ADCS-AD-001/-002) are
+      re-verified at epochs along the life, each started from the long-term propagated orbit (mean
+      elements: J2, drag at nominal activity, Sun, Moon; the paper's orbit is not exactly
+      Sun-synchronous, so its node drifts ~1 h of local time a year and the beta angle and
+      eclipses with it) and that date's Sun, Moon and field. Epochs: every 3 months in the quick
+      profile, monthly in the full one, plus the days of extreme beta angle and longest eclipse.
+      Each epoch runs 1 case per scenario (quick) or 8 (full, the scenarios' quick count: 852 per
+      scenario and epoch, the count a 99.73 %/90 % PASS needs, would be ~50 000 cases), with each
+      requirement judged by its own criterion there. An epoch passes when none of them FAILS or
+      errs there and the momentum budget holds (the secular disturbance momentum per orbit at the
+      tracking attitude no more than the torquers' removal capacity at 0.12 A m^2 across that
+      epoch's field, and one orbit's load within a wheel's 30 mNms). The metric is the verified
+      life, the mission time of the last epoch before the first failing one, cut where the mean
+      perigee falls below 550 km at high solar activity (A-LIFE-ALT). The margin per epoch is the
+      worst child's margin divided by its threshold (dimensionless: the children's units differ).
+    check: lifetime
+    params:
+      requirements: [ADCS-OBS-001, ADCS-OBS-002, ADCS-PNT-001, ADCS-PNT-002, ADCS-AD-001, ADCS-AD-002]
+      step_quick: 3 month
+      step_full: 1 month
+      extremes: true
+      cases_quick: 1
+      cases_full: 8
+      activity: nominal
+      altitude_min: 550 km
+      altitude_activity: high
+    threshold: 2 year
+    scenarios: [pointing_mc, multi_target_mc]

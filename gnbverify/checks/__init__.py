@@ -6,6 +6,7 @@ each requirement to a check.
 """
 
 from . import kinds  # noqa: F401  (registers the shipped check kinds)
+from . import lifetime  # noqa: F401  (registers the aggregate kind 'lifetime')
 from .registry import CHECKS, CheckKind, CheckParams, MetricUndefined, SeriesView, check
 
 __all__ = ["CHECKS", "CheckKind", "CheckParams", "MetricUndefined", "SeriesView", "check"]

@@ -21,6 +21,11 @@ of the case and the parameters returning ``{name: boolean array, one entry per l
 further conditions a sample must meet to count (``{"sunlit": ...}``, the scheduled observation
 time). The plot also draws the threshold when the series' unit (in brackets at the end of its
 label) fits it. :meth:`CheckKind.view` gives all of it as a :class:`SeriesView`.
+
+**Aggregate kinds.** A kind registered with ``aggregate=True`` (``lifetime``) is not evaluated on
+one case: its function judges the verdicts of *other* requirements re-verified on variants of
+their scenarios (:mod:`gnbverify.execution.lifetime`), so it names no series, companions nor
+windows, and the harness sends it no case.
 """
 
 from __future__ import annotations
@@ -96,6 +101,8 @@ class CheckKind:
     description: str
     companions: Companions = _no_companions
     windows: Windows = _no_windows
+    aggregate: bool = False
+    """Judged over other requirements' verdicts, not per case (module docstring)."""
 
     def evaluate(self, result, params: CheckParams) -> float:
         """The case's metric (SI)."""
@@ -138,9 +145,11 @@ CHECKS: dict[str, CheckKind] = {}
 """Every registered check kind by name."""
 
 
-def check(name: str, params: type[CheckParams], *, kind: str, compare: str, series: Series,
-          companions: Companions = _no_companions, windows: Windows = _no_windows):
+def check(name: str, params: type[CheckParams], *, kind: str, compare: str, series: Series | None,
+          companions: Companions = _no_companions, windows: Windows = _no_windows, aggregate: bool = False):
     """Register the decorated function as check kind ``name`` (see the module docstring)."""
+    if (series is None) != aggregate:
+        raise ValueError("a per-case kind names its series; an aggregate kind has none")
     if kind not in SI_UNITS:
         raise ValueError(f"unknown metric kind {kind!r}")
     if compare not in COMPARE:
@@ -151,7 +160,7 @@ def check(name: str, params: type[CheckParams], *, kind: str, compare: str, seri
             raise ValueError(f"check kind {name!r} registered twice")
         doc = (function.__doc__ or "").strip().split("\n\n")[0].replace("\n", " ")
         CHECKS[name] = CheckKind(name, function, params, kind, compare, series, " ".join(doc.split()), companions,
-                                 windows)
+                                 windows, aggregate)
         return function
 
     return register

@@ -110,6 +110,8 @@ class Plan:
     """Requirements ``--case`` leaves out (the case's scenario is not theirs), with the reason."""
     sensitivity: object | None = None
     """The sensitivity profile's design (:class:`.sensitivity.Design`): the variants in this plan."""
+    lifetime: tuple = ()
+    """The epochs of each ``lifetime`` requirement (:class:`.lifetime.LifeDesign`)."""
 
     def keys(self) -> Iterator[tuple[int, str, int]]:
         """(plan position, scenario id, case index) of every case of this run (this shard's only)."""
@@ -126,8 +128,12 @@ class Plan:
         return sum(1 for _ in self.keys())
 
     def planned(self, req: Requirement) -> int:
-        """Cases of this run that bear on ``req``."""
-        return sum(1 for _, sid, _ in self.keys() if sid in req.cfg.scenarios) if req.active else 0
+        """Cases of this run that bear on ``req`` (for a ``lifetime`` requirement: its epochs' cases)."""
+        if not req.active:
+            return 0
+        design = next((d for d in self.lifetime if d.requirement_id == req.id), None)
+        sids = req.cfg.scenarios if design is None else design.variant_scenarios
+        return sum(1 for _, sid, _ in self.keys() if sid in sids)
 
     def job(self, pos: int, sid: str, idx: int) -> Job | CaseOutcome:
         """The job of a case, or its ERROR outcome when the case's values make its scenario invalid."""
@@ -164,6 +170,8 @@ class RunData:
     """Case id -> kept time series file, relative to the run folder (``--keep-timeseries``)."""
     sensitivity: object | None = None
     """The sensitivity profile's result (:class:`.sensitivity.SensitivityResult`), else None."""
+    lifetime: dict = field(default_factory=dict)
+    """Each ``lifetime`` requirement's epochs and verdict (:class:`.lifetime.LifeResult`) by id."""
 
 
 def load_configuration(paths: Sequence[str], scenario_dirs: Sequence[str]) -> tuple[list[Requirement], dict[str, ScenarioSource]]:
@@ -240,11 +248,17 @@ def parse_shard(text: str) -> tuple[int, int]:
     return int(k), int(n)
 
 
-def prepare(cfg: RunConfig) -> Plan:
+LIFETIME_LEFT_OUT = "the sensitivity profile does not re-run the life's epochs (run it with --profile quick or full)"
+"""Why the sensitivity profile leaves a ``lifetime`` requirement out."""
+
+
+def prepare(cfg: RunConfig, *, lifetime: bool = True) -> Plan:
     """Load and validate everything, and the first case of every grid point (raises :class:`ConfigError`).
 
     The other cases are generated as they are submitted; a draw that makes its scenario invalid
-    becomes that case's ERROR (``gnbverify validate`` generates and checks every case).
+    becomes that case's ERROR (``gnbverify validate`` generates and checks every case). A
+    ``lifetime`` requirement adds its epochs' variant scenarios and requirements
+    (:func:`.lifetime.expand`); ``lifetime=False`` leaves it out instead (:data:`LIFETIME_LEFT_OUT`).
     """
     if cfg.profile == SENSITIVITY:
         from .sensitivity import prepare_sensitivity
@@ -254,8 +268,32 @@ def prepare(cfg: RunConfig) -> Plan:
         raise ConfigError(f"unknown profile '{cfg.profile}'{suggest(cfg.profile, RUN_PROFILES)}", field="profile")
     requirements, sources = load_configuration(cfg.paths, cfg.scenario_dirs)
     selected = _select(requirements, cfg.only)
-    active = [r for r in selected if r.active]
+    lives = [r for r in selected if r.active and r.check.aggregate]
+    left_out: dict[str, str] = {}
+    if not lifetime:
+        left_out = dict.fromkeys((r.id for r in lives), LIFETIME_LEFT_OUT)
+        selected, lives = [r for r in selected if r not in lives], []
+    active = [r for r in selected if r.active and not r.check.aggregate]
     order = list(dict.fromkeys(s for r in active for s in r.cfg.scenarios))
+    designs, variants = [], []
+    if lives:
+        from .lifetime import expand
+
+        by_id = {r.id: r for r in requirements}
+        errors = ErrorCollector()
+        for r in lives:
+            try:
+                design, new_sources, new_reqs = expand(r, by_id, sources, cfg.profile)
+            except ConfigError as exc:
+                errors.add(exc)
+                continue
+            designs.append(design)
+            sources = {**sources, **new_sources}
+            order += [s for s in new_sources if s not in order]
+            variants += new_reqs
+        errors.raise_if_any()
+    series = {r.id for r in active}
+    selected = selected + variants
     if cfg.case is not None:
         sid, index = _parse_case(cfg.case)
         if sid not in order:
@@ -264,18 +302,18 @@ def prepare(cfg: RunConfig) -> Plan:
         make_case(sources[sid], index, cfg.profile, cfg.seed)
         order, indices = [sid], {sid: range(index, index + 1)}
         left_out = {r.id: f"it does not use scenario '{sid}'" for r in selected if r.active and sid not in r.cfg.scenarios}
-        selected = [r for r in selected if r.active and sid in r.cfg.scenarios]
+        selected = [r for r in selected if r.active and not r.check.aggregate and sid in r.cfg.scenarios]
+        designs = []
     else:
-        left_out = {}
         indices = {s: range(case_count(sources[s].scenario, cfg.profile)) for s in order}
         first = [(s, g * mc_cases(sources[s].scenario, cfg.profile)) for s in order
                  for g in range(len(grid_points(sources[s].scenario)))]
         validate_cases(sources, first, cfg.profile, cfg.seed)
-    calls = {s: [CheckCall(r.id, r.check.name, r.params) for r in selected if r.active and s in r.cfg.scenarios]
-             for s in order}
+    calls = {s: [CheckCall(r.id, r.check.name, r.params, series=r.id in series or cfg.case is not None)
+                 for r in selected if r.active and not r.check.aggregate and s in r.cfg.scenarios] for s in order}
     files = {r.file for r in requirements} | {sources[s].file for s in order}
     return Plan(selected, sources, order, indices, calls, cfg.profile, cfg.seed,
-                config_hash(files, cfg.settings()), cfg.shard, left_out)
+                config_hash(files, cfg.settings()), cfg.shard, left_out, lifetime=tuple(designs))
 def _case_status(outcome: CaseOutcome, req: Requirement) -> tuple[float, str, str]:
     if outcome.error is not None:
         return float("nan"), "error", outcome.error
@@ -575,6 +613,9 @@ def build(cfg: RunConfig, plan: Plan, folder: RunFolder, manifest: dict, *, comp
     complete = complete and len(outcomes) == len(wanted)
     verdicts, case_metrics = {}, {}
     for req in plan.requirements:
+        if req.active and req.check.aggregate:  # judged from the others' verdicts (lifetime.finish)
+            verdicts[req.id], case_metrics[req.id] = not_run(req.id, req.cfg.level, "judged after its epochs"), []
+            continue
         verdicts[req.id], case_metrics[req.id] = judge(req, outcomes, None if complete else plan.planned(req))
     worst_series = {}
     for rid, rec in folder.series().items():
@@ -605,6 +646,10 @@ def build(cfg: RunConfig, plan: Plan, folder: RunFolder, manifest: dict, *, comp
         from .sensitivity import finish
 
         data = finish(data)
+    if plan.lifetime:  # each lifetime requirement judged over its epochs, the epochs' variants beside it
+        from . import lifetime
+
+        data = lifetime.finish(data)
     return data
 
 

@@ -199,7 +199,7 @@ def prepare_sensitivity(cfg: RunConfig) -> Plan:
     """The sensitivity plan: the quick plan of ``cfg`` (``--only``, ``--seed``, ``--shard`` as
     given) plus a variant per assumption and end; with ``--case`` only that case (of the nominal
     or of a variant scenario). Raises :class:`ConfigError` on a bad register."""
-    base = prepare(replace(cfg, profile=BASE_PROFILE, case=None))
+    base = prepare(replace(cfg, profile=BASE_PROFILE, case=None), lifetime=False)
     every, _ = load_configuration(cfg.paths, cfg.scenario_dirs)
     register = load_register(cfg.paths, every)
     files = register_files(cfg.paths)
@@ -252,7 +252,7 @@ def prepare_sensitivity(cfg: RunConfig) -> Plan:
     design = Design(tuple(register), tuple(variants), nominal_ids, tuple(used), tuple(files), tuple(unused))
     chash = config_hash({r.file for r in every} | set(files) | scenario_files, cfg.settings())
     return Plan(requirements, sources, order, indices, calls, BASE_PROFILE, cfg.seed, config_hash=chash,
-                shard=cfg.shard, sensitivity=design)
+                shard=cfg.shard, left_out=dict(base.left_out), sensitivity=design)
 
 
 # ------------------------------------------------------------------------------------ the result

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..config.sweep import resolve_path
+from ..config.sweep import EPOCH_KIND, epoch_seconds, resolve_path
 from ..config.units import SI_UNITS, UnitError, to_si
 
 _QUANTITY_KEYS = ("sigma", "low", "high", "half_width", "magnitude", "mean", "clip")
@@ -123,14 +123,19 @@ def case_parameters(outcomes: Sequence, sources: Mapping) -> list[Parameter]:
             if d.path not in o.spec.drawn:
                 continue
             spec = resolve_path(d.path)
+            if spec.kind == EPOCH_KIND:  # a drawn date: days from the scenario's own epoch
+                offset = float(o.spec.drawn[d.path]) - epoch_seconds(src.scenario.epoch)
+                put("drawn", f"{d.path} - scenario epoch", "day", k, offset / 86400.0)
+                continue
             unit, scale = display_unit(raw, spec.kind)
             value = np.asarray(o.spec.drawn[d.path], float) / scale
             period = 2 * math.pi / scale if _full_turn(d) else None
             if value.ndim == 0:
                 put("drawn", d.path, unit, k, float(value), period)
                 continue
-            for j, x in enumerate(value):
-                put("drawn", f"{d.path}.{j}", unit, k, float(x))
+            for idx in np.ndindex(value.shape):  # a drawn tensor (the inertia): its upper triangle
+                if value.ndim == 1 or idx[0] <= idx[1]:
+                    put("drawn", f"{d.path}.{'.'.join(map(str, idx))}", unit, k, float(value[idx]))
             if value.size == 3 and d.distribution != "uniform_rotation":
                 put("derived", f"|{d.path}|", unit, k, float(np.linalg.norm(value)))
         _put_orbit_geometry(o, src, k, put)

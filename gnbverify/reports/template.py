@@ -160,6 +160,7 @@ parameters (Bonferroni); a parameter is a driver when that is below 0.05.</small
 {% endfor %}</tbody>
 </table></div>
 
+{{ lifetime_section }}
 {{ assumptions_section }}
 <h2 id="provenance">Provenance</h2>
 <table>

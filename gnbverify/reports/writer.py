@@ -307,7 +307,8 @@ def _html(data, cases_by_req, analysis) -> str:
     return env.from_string(TRACEABILITY_HTML).render(
         run_id=data.run_id, rows=rows, provenance=data.provenance, totals=totals, exit_code=data.exit_code,
         snapshot=_snapshot(data), tree=requirement_tree(data), case_table=_case_table(data, cases_by_req),
-        left_out=data.plan.left_out, assumptions_section=_assumptions_section(data))
+        left_out=data.plan.left_out, assumptions_section=_assumptions_section(data),
+        lifetime_section=_lifetime_section(data))
 
 
 def _walk(nodes: list[dict]):
@@ -345,6 +346,13 @@ def _assumptions_section(data) -> str:
     return section(data.sensitivity)
 
 
+def _lifetime_section(data) -> str:
+    """Each ``lifetime`` requirement's epochs (HTML id ``lifetime``), empty without one."""
+    from .lifetime import section
+
+    return section(getattr(data, "lifetime", {}), data.plan)
+
+
 def write_report(data) -> Path:
     """Write the report files into the run folder (all or nothing) and point ``<out>/latest`` at
     it; returns the folder. Raises :class:`~gnbverify.reports.files.OutputError` when the files
@@ -360,6 +368,11 @@ def write_report(data) -> Path:
         "junit.xml": lambda p: _junit(data).write(p, encoding="utf-8", xml_declaration=True),
         "traceability.html": lambda p: p.write_text(_html(data, data.case_metrics, analysis), encoding="utf-8"),
     }
+    if getattr(data, "lifetime", None):  # lifetime requirements: their epochs
+        from . import lifetime
+
+        results["lifetime"] = lifetime.results(data.lifetime)
+        writers["lifetime.csv"] = lambda p: lifetime.frame(data.lifetime).to_csv(p, index=False)
     if getattr(data, "sensitivity", None) is not None:  # the sensitivity profile: its table and findings
         from . import sensitivity
 
