@@ -157,6 +157,11 @@ class Requirement:
         return self.cfg.status == "active" and self.cfg.check is not None
 
     @property
+    def per_case(self) -> bool:
+        """Active and judged case by case (not an aggregate kind such as ``lifetime``)."""
+        return self.active and not self.check.aggregate
+
+    @property
     def by_evidence(self) -> bool:
         """Verified by a document rather than by simulation (``evidence:``, or missing it)."""
         return self.cfg.status == "active" and self.cfg.check is None

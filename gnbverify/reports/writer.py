@@ -57,7 +57,7 @@ def _sort_value(x: float | None) -> str:
 def _cases_frame(data, parameters: list[Parameter]) -> pd.DataFrame:
     """``cases.csv``: every case in plan order, each requirement's metric (threshold's unit) and
     result, grid values as written, one column per drawn component and derived quantity."""
-    reqs = [r for r in data.plan.requirements if r.active]
+    reqs = [r for r in data.plan.requirements if r.per_case]
     rows = []
     for o in data.outcomes:
         s = o.spec
@@ -89,7 +89,7 @@ def _cases_frame(data, parameters: list[Parameter]) -> pd.DataFrame:
 def _case_table(data, by_req: dict) -> dict:
     """The HTML case table: one row per case with each requirement's metric, its series and the
     commands that reproduce it (the page's script sorts and filters it)."""
-    reqs = [r for r in data.plan.requirements if r.active]
+    reqs = [r for r in data.plan.requirements if r.per_case]
     cells = {r.id: {c.case_id: c for c in by_req.get(r.id, [])} for r in reqs}
     grids = grids_of(data.outcomes)
     rows = []
