@@ -756,3 +756,26 @@ assumptions:
       Ours, as ADCS-PNT-001 (A-REQ-PNT-ACQ).
     rationale: >-
       As A-REQ-PNT-ACQ.
+
+  # ------------------------------------------------------------------ the life
+  - id: A-LIFE-ALT
+    name: lowest mean perigee altitude allowed over the two-year life
+    requirement: ADCS-LIFE-001
+    path: params.altitude_min
+    value: 550 km
+    range: [500 km, 600 km]
+    basis: design_choice
+    source: >-
+      Ours: the paper states no altitude floor. 550 km is 55 km below the scenarios' starting mean
+      perigee (605 km, README "Two-year life"). There the high-activity density (NRLMSISE-00 table,
+      1.8e-12 kg/m^3, scale height 85 km) is 11 times the nominal one at the starting perigee, which
+      raises the drag torque's momentum per orbit (1.6e-6 N m s at the start, README "Verification
+      across the life") to that of the gravity gradient (2e-5 N m s). The epochs fly the
+      nominal-activity orbit (mean perigee 601-605 km); the floor bounds how far below it a
+      high-activity life may go while drag stays a minor disturbance. ADCS-LIFE-001 checks it at
+      high activity (ECSS-E-ST-10-04C long-term level, F10.7 = 250 sfu, Ap = 45).
+    rationale: >-
+      500 km: a floor that only keeps the orbit above the fast-decay regime; 600 km: one that allows
+      no decay below the starting perigee (the high-activity budget, 571.9 km after two years, fails
+      it). The sensitivity profile does not vary it (it does not re-run the life's epochs); the
+      altitude budget's margin in the report gives the value at which the verdict changes.

@@ -109,7 +109,11 @@ def test_shipped_requirements_one_row_each(tmp_path):
     ids = [r["id"] for doc in docs if "assumptions" not in doc for r in doc["requirements"]]  # not the register
     table = pd.read_csv(latest / "traceability.csv")
     assert sorted(table["id"]) == sorted(ids) and len(ids) == len(set(ids))
-    assert table.set_index("id").loc["ADCS-LIFE-001", "verdict"] == "NOT RUN"
+    # the life is re-verified at its epochs (on the stand-ins' one-orbit cases): a real verdict, each epoch dated
+    assert table.set_index("id").loc["ADCS-LIFE-001", "verdict"] in ("PASS", "INCONCLUSIVE", "FAIL")
+    epochs = json.loads((latest / "results.json").read_text())["lifetime"]["ADCS-LIFE-001"]["epochs"]
+    assert epochs[0]["date"].startswith("2024-03-20") and epochs[-1]["t_days"] == pytest.approx(730.0)
+    assert all(e["verdict"] in ("PASS", "INCONCLUSIVE", "FAIL") and "margin" in e for e in epochs)
     assert len(ET.parse(latest / "junit.xml").getroot().findall("testcase")) == len(ids)
 
 

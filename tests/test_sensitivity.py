@@ -19,7 +19,7 @@ import pytest
 
 from gnbverify.cli import main
 from gnbverify.config.errors import ConfigError
-from gnbverify.execution.harness import RunConfig, prepare
+from gnbverify.execution.harness import LIFETIME_LEFT_OUT, RunConfig, prepare
 
 ROOT = Path(__file__).resolve().parents[1]
 DATA = ROOT / "tests" / "data"
@@ -128,8 +128,11 @@ def test_the_shipped_register_matches_the_shipped_configuration():
     scenarios or requirements use: the plan checks it), with a source and a plausible range."""
     plan = prepare(RunConfig(("requirements",), ("scenarios",), profile="sensitivity"))
     design = plan.sensitivity
-    assert not design.unused
-    assert {v.assumption.id for v in design.variants} == {a.id for a in design.assumptions}
+    # the life's own assumptions (its altitude floor) are not varied: the profile leaves the lifetime requirement out
+    assert design.unused and all(LIFETIME_LEFT_OUT in why for _, why in design.unused)
+    life = {aid for aid, _ in design.unused}
+    assert life == {"A-LIFE-ALT"}
+    assert {v.assumption.id for v in design.variants} == {a.id for a in design.assumptions} - life
     ids = {a.id for a in design.assumptions}
     for expected in ("A-ST-FOV", "A-ST-SUN", "A-ST-EARTH", "A-ST-MOON", "A-ST-STARTUP", "A-ST-RATE", "A-ST-NOISE",
                      "A-ST-MISALIGN", "A-ST-VMAG", "A-ST-MOUNT", "A-SS-BIAS", "A-MAG-NOISE", "A-MAG-BIAS", "A-MAG-DUTY",

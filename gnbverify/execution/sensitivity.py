@@ -226,7 +226,8 @@ def prepare_sensitivity(cfg: RunConfig) -> Plan:
             errors.add(exc)
             continue
         if why is not None:
-            unused.append((a.id, why))
+            left = base.left_out.get(a.cfg.requirement) if a.on_requirement else None
+            unused.append((a.id, why if left is None else f"{a.cfg.requirement}: {left}"))
         variants += vs
         requirements += reqs
         sources.update(srcs)
