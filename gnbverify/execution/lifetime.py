@@ -368,8 +368,9 @@ def _normalised(req: Requirement, v: Verdict) -> float | None:
 
 
 def judge_life(req: Requirement, design: LifeDesign, verdicts: Mapping[str, Verdict],
-               by_id: Mapping[str, Requirement]) -> LifeResult:
-    """The ``lifetime`` requirement's verdict from the variants' verdicts (module docstring)."""
+               by_id: Mapping[str, Requirement], case_metrics: Mapping[str, Sequence] | None = None) -> LifeResult:
+    """The ``lifetime`` requirement's verdict from the variants' verdicts (module docstring); with
+    ``case_metrics`` (variant id -> its cases) it counts the epochs' cases and those failing any of them."""
     rows = []
     for e in design.epochs:
         children, worst_rank, worst_v = {}, 0, PASS
@@ -409,12 +410,15 @@ def judge_life(req: Requirement, design: LifeDesign, verdicts: Mapping[str, Verd
     worst_case = None
     if worst_row is not None:
         worst_case = worst_row.children[worst_row.binding]["worst_case"]
-    cases_run = sum(verdicts[design.variants[(c, e.label)]].cases_run for c in design.children for e in design.epochs)
-    message = (f"{len(rows)} epochs over {req.to_unit(design.span_s):g} {req.unit}: "
+    cases = [c for vid in design.variants.values() for c in (case_metrics or {}).get(vid, [])]
+    cases_run = len({c.case_id for c in cases})
+    cases_failed = len({c.case_id for c in cases if c.status == "fail"})
+    cases_error = len({c.case_id for c in cases if c.status == "error"})
+    message = (f"{len(rows)} epochs over {design.span_s / JULIAN_YEAR:g} years: "
                + (f"fails at {', '.join(failing)}" if failing else "no epoch fails")
-               + f"; verified life {req.to_unit(life):.3g} {req.unit}; mean perigee at {alt.activity} activity down to "
+               + f"; verified life {life / JULIAN_YEAR:.3g} years; mean perigee at {alt.activity} activity down to "
                f"{alt.perigee_min_km:.1f} km (minimum {alt.minimum_km:g} km)")
-    v = Verdict(req.id, req.cfg.level, verdict, cases_run, sum(not r.passed for r in rows), 0, len(rows), life,
+    v = Verdict(req.id, req.cfg.level, verdict, cases_run, cases_failed, cases_error, len(rows), life,
                 req.check.margin(life, req.threshold), worst_case, None, None, None, None, None, None, message)
     return LifeResult(design, rows, v, life)
 
@@ -431,7 +435,7 @@ def finish(data):
     results = {}
     verdicts = dict(data.verdicts)
     for design in plan.lifetime:
-        res = judge_life(by_id[design.requirement_id], design, verdicts, by_id)
+        res = judge_life(by_id[design.requirement_id], design, verdicts, by_id, data.case_metrics)
         verdicts[design.requirement_id] = res.verdict
         results[design.requirement_id] = res
     hidden = {vid for d in plan.lifetime for vid in d.variants.values()}

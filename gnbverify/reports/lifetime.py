@@ -61,7 +61,9 @@ def plot(result: LifeResult) -> str:
     and longest eclipse below."""
     months = np.array([r.epoch.t_s / MONTH for r in result.rows])
     margins = np.array([np.nan if r.margin is None else r.margin for r in result.rows], float)
-    shown = np.clip(margins, -2.0, 2.0)
+    finite = margins[np.isfinite(margins)]
+    edge = 2.0 * max(1.0, float(np.max(np.abs(finite))) if finite.size else 1.0)
+    shown = np.clip(margins, -edge, edge)  # an infinite margin (a zero threshold) at the edge
     fig = Figure(figsize=(7.0, 4.2))
     ax, geo = fig.subplots(2, 1, sharex=True, height_ratios=(3, 2))
     ax.axhline(0.0, color="k", lw=0.8)
@@ -71,7 +73,8 @@ def plot(result: LifeResult) -> str:
     for verdict, colour in VERDICT_COLOURS.items():
         ax.scatter([], [], color=colour, label=verdict)
     ax.legend(fontsize=7, ncol=4, loc="best")
-    ax.set_ylabel("worst margin / threshold\n(clipped to +-2)", fontsize=8)
+    ax.set_yscale("symlog", linthresh=0.1)  # margins from a few per cent to thousands of thresholds
+    ax.set_ylabel("worst margin / threshold\n(symmetric log)", fontsize=8)
     ax.set_title(f"{result.verdict.requirement_id}: verdict and margin per epoch", fontsize=9)
     beta = np.array([r.epoch.beta_deg for r in result.rows])
     ecl = np.array([r.epoch.eclipse_min for r in result.rows])
@@ -89,7 +92,7 @@ def _epoch_rows(result: LifeResult) -> list[dict]:
     for r in result.rows:
         e, b = r.epoch, r.momentum
         out.append({
-            "date": e.utc[:10], "month": _num(e.t_s / MONTH, 3), "reasons": ", ".join(e.reasons), "verdict": r.verdict,
+            "date": e.utc[:10], "month": f"{e.t_s / MONTH:.1f}", "reasons": ", ".join(e.reasons), "verdict": r.verdict,
             "margin": _num(r.margin), "binding": r.binding or "",
             "children": [{"verdict": c["verdict"], "worst": f"{_num(c['worst'])} {c['unit']}".strip(),
                           "failed": c["failed"], "cases": c["cases"]} for c in r.children.values()],
