@@ -276,11 +276,15 @@ def cmd_validate(args: argparse.Namespace) -> int:
     from .execution.harness import RunConfig, prepare
 
     counts = {}
+    why = "its epochs come from the long-term orbit, propagated when it runs"
     for profile in PROFILES:
-        plan = prepare(RunConfig(tuple(args.paths), tuple(args.scenarios or ["scenarios"]), profile=profile))
+        plan = prepare(RunConfig(tuple(args.paths), tuple(args.scenarios or ["scenarios"]), profile=profile),
+                       lifetime=False, left_out_reason=why)
         counts[profile] = plan.expand_all()
     print(f"OK: {len(plan.requirements)} requirements, {len(plan.calls)} scenarios, "
           f"{counts['quick']} quick / {counts['full']} full cases")
+    if plan.left_out:  # lifetime requirements: configuration checked, epochs not expanded
+        print(f"OK: {', '.join(plan.left_out)} checked; {why} (not counted above)")
     if register_files(args.paths):  # the assumption register, and every case of every variant
         sens = prepare(RunConfig(tuple(args.paths), tuple(args.scenarios or ["scenarios"]), profile="sensitivity"))
         print(f"OK: {len(sens.sensitivity.assumptions)} assumptions, {len(sens.sensitivity.variants)} variants, "

@@ -22,9 +22,13 @@ import numpy as np
 from pydantic import Field, model_validator
 
 from ..config.units import Duration, Length
+from ..constants import JULIAN_YEAR
 from .registry import CheckParams, check
 
 Activity = Literal["low", "nominal", "high"]
+
+MONTH = JULIAN_YEAR / 12.0
+"""A month of the life: a twelfth of a Julian year, as pint's ``month`` [s]."""
 
 
 class LifetimeParams(CheckParams):

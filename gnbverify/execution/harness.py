@@ -252,13 +252,14 @@ LIFETIME_LEFT_OUT = "the sensitivity profile does not re-run the life's epochs (
 """Why the sensitivity profile leaves a ``lifetime`` requirement out."""
 
 
-def prepare(cfg: RunConfig, *, lifetime: bool = True) -> Plan:
+def prepare(cfg: RunConfig, *, lifetime: bool = True, left_out_reason: str = LIFETIME_LEFT_OUT) -> Plan:
     """Load and validate everything, and the first case of every grid point (raises :class:`ConfigError`).
 
     The other cases are generated as they are submitted; a draw that makes its scenario invalid
     becomes that case's ERROR (``gnbverify validate`` generates and checks every case). A
     ``lifetime`` requirement adds its epochs' variant scenarios and requirements
-    (:func:`.lifetime.expand`); ``lifetime=False`` leaves it out instead (:data:`LIFETIME_LEFT_OUT`).
+    (:func:`.lifetime.expand`, which propagates the orbit); ``lifetime=False`` only checks its
+    configuration (:func:`.lifetime.check`) and leaves it out, for ``left_out_reason``.
     """
     if cfg.profile == SENSITIVITY:
         from .sensitivity import prepare_sensitivity
@@ -271,7 +272,16 @@ def prepare(cfg: RunConfig, *, lifetime: bool = True) -> Plan:
     lives = [r for r in selected if r.active and r.check.aggregate]
     left_out: dict[str, str] = {}
     if not lifetime:
-        left_out = dict.fromkeys((r.id for r in lives), LIFETIME_LEFT_OUT)
+        from .lifetime import check
+
+        errors = ErrorCollector()
+        for r in lives:
+            try:
+                check(r, {q.id: q for q in requirements}, sources)
+            except ConfigError as exc:
+                errors.add(exc)
+        errors.raise_if_any()
+        left_out = dict.fromkeys((r.id for r in lives), left_out_reason)
         selected, lives = [r for r in selected if r not in lives], []
     active = [r for r in selected if r.active and not r.check.aggregate]
     order = list(dict.fromkeys(s for r in active for s in r.cfg.scenarios))

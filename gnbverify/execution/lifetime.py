@@ -38,29 +38,29 @@ import copy
 import datetime as dt
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..checks.lifetime import LifeEvidence, LifetimeParams
+from ..checks.lifetime import MONTH, LifeEvidence, LifetimeParams
 from ..checks.requirement import Requirement
 from ..config.errors import ConfigError, ErrorCollector, suggest
 from ..config.scenario import Scenario
 from ..config.sweep import epoch_seconds
 from ..config.units import si_text
 from ..constants import JULIAN_YEAR, MU_EARTH, SECONDS_PER_DAY
-from ..dynamics.momentum_budget import MomentumBudget, orbit_momentum_budget
 from ..verdicts import ERROR, FAIL, GOAL_NOT_MET, INCOMPLETE, INCONCLUSIVE, NOT_RUN, PASS, Verdict
 from .scenarios import ScenarioSource, value_at
 from .plan import mc_cases
+
+if TYPE_CHECKING:  # the budget's module compiles kernels: imported where it runs
+    from ..dynamics.momentum_budget import MomentumBudget
 
 LABEL = "life"
 """Variant label prefix of a life epoch (``life:2026-02-11``)."""
 
 ORBIT_FIELDS = ("period", "eccentricity", "inclination", "raan", "arg_perigee")
 """The orbit elements an epoch writes into its scenarios (the true anomaly, the phase, stays)."""
-
-MONTH = JULIAN_YEAR / 12.0
-"""A month of the life: a twelfth of a Julian year (pint's ``month``) [s]."""
 
 _RANK = {PASS: 0, INCONCLUSIVE: 1, GOAL_NOT_MET: 1, NOT_RUN: 1, FAIL: 2, ERROR: 3, INCOMPLETE: 3}
 """How bad a re-verified requirement's verdict at an epoch is for the life: a ``should`` requirement
@@ -267,6 +267,7 @@ def epoch_source(source: ScenarioSource, run, epoch: Epoch, cases: Mapping[str, 
 
 def momentum_at(source: ScenarioSource) -> MomentumBudget:
     """The momentum budget of a scenario's nominal case (module docstring, step 5)."""
+    from ..dynamics.momentum_budget import orbit_momentum_budget
     from ..dynamics.truth import TruthModel
     from ..simulation.build import build_case, build_spacecraft
 
@@ -289,6 +290,13 @@ def altitude_at(sc: Scenario, years: float, activity: str, minimum: float) -> Al
         run.reentry_days if run.reentry_days is not None else None)
     return AltitudeBudget(activity, minimum / 1e3, float(perigee[k]), float(tab["t_days"].iloc[k]), below_days,
                           run.reentry_days)
+
+
+def check(req: Requirement, by_id: Mapping[str, Requirement], sources: Mapping[str, ScenarioSource]) -> None:
+    """The checks of a ``lifetime`` requirement that need no propagation (``gnbverify validate``):
+    its re-verified requirements and its scenarios (raises :class:`ConfigError`)."""
+    _children(req, by_id)
+    _check_scenarios(req, sources)
 
 
 def expand(req: Requirement, by_id: Mapping[str, Requirement], sources: Mapping[str, ScenarioSource],
@@ -453,5 +461,5 @@ def aggregates(requirements: Sequence[Requirement]) -> list[Requirement]:
     return [r for r in requirements if r.active and r.check.aggregate]
 
 
-__all__ = ["AltitudeBudget", "Epoch", "EpochRow", "LABEL", "LifeDesign", "LifeResult", "epoch_elements",
+__all__ = ["AltitudeBudget", "Epoch", "EpochRow", "LABEL", "LifeDesign", "LifeResult", "check", "epoch_elements",
            "epoch_source", "expand", "finish", "judge_life", "momentum_at", "variant_id"]

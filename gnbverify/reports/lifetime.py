@@ -1,6 +1,7 @@
 """Verification across the life in the report: the HTML section ``lifetime`` (per epoch a table and
-a plot against mission time), ``lifetime.csv`` and the ``lifetime`` part of ``results.json`` (from
-:class:`gnbverify.execution.lifetime.LifeResult`)."""
+a plot against mission time), ``lifetime.csv`` and the ``lifetime`` part of ``results.json``, from
+the run's ``lifetime`` results (requirement id -> :class:`gnbverify.execution.lifetime.LifeResult`,
+not imported here: execution imports reports)."""
 
 from __future__ import annotations
 
@@ -12,7 +13,7 @@ import pandas as pd
 from markupsafe import Markup
 from matplotlib.figure import Figure
 
-from ..execution.lifetime import MONTH, LifeResult
+from ..checks.lifetime import MONTH
 from .plots import png
 
 VERDICT_COLOURS = {"PASS": "tab:green", "INCONCLUSIVE": "tab:olive", "FAIL": "tab:red", "ERROR": "tab:purple"}
@@ -56,7 +57,7 @@ def _num(x: float | None, digits: int = 4) -> str:
     return f"{x:.{digits}g}"
 
 
-def plot(result: LifeResult) -> str:
+def plot(result) -> str:
     """PNG: each epoch's margin against mission time, coloured by its verdict, and its beta angle
     and longest eclipse below."""
     months = np.array([r.epoch.t_s / MONTH for r in result.rows])
@@ -87,7 +88,7 @@ def plot(result: LifeResult) -> str:
     return png(fig)
 
 
-def _epoch_rows(result: LifeResult) -> list[dict]:
+def _epoch_rows(result) -> list[dict]:
     out = []
     for r in result.rows:
         e, b = r.epoch, r.momentum
@@ -103,7 +104,7 @@ def _epoch_rows(result: LifeResult) -> list[dict]:
     return out
 
 
-def section(results: dict[str, LifeResult], plan) -> Markup:
+def section(results: dict, plan) -> Markup:
     """The HTML section (empty without a lifetime requirement)."""
     if not results:
         return Markup("")
@@ -123,7 +124,7 @@ def section(results: dict[str, LifeResult], plan) -> Markup:
     return Markup(env.from_string(SECTION_HTML).render(results=items))
 
 
-def results(results: dict[str, LifeResult]) -> dict:
+def results(results: dict) -> dict:
     """The ``lifetime`` part of ``results.json``: per requirement its verdict, verified life and epochs."""
     out = {}
     for rid, res in results.items():
@@ -148,7 +149,7 @@ def results(results: dict[str, LifeResult]) -> dict:
     return out
 
 
-def frame(results: dict[str, LifeResult]) -> pd.DataFrame:
+def frame(results: dict) -> pd.DataFrame:
     """``lifetime.csv``: one row per requirement, epoch and re-verified requirement."""
     rows = []
     for rid, res in results.items():
