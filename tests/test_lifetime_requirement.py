@@ -133,3 +133,33 @@ def test_gravity_gradient_momentum_per_orbit_matches_the_orbit_average():
     assert budget.accumulated_Nms == pytest.approx(expected, rel=1e-2)
     assert budget.by_torque_Nms["drag"] == 0.0 and budget.by_torque_Nms["gravity_gradient"] == pytest.approx(
         budget.accumulated_Nms)
+
+
+def test_an_epoch_variant_is_the_scenario_at_zero_and_carries_the_node_drift_later():
+    """Epoch 0 flies the scenario's own initial state; a later epoch keeps every draw but the date
+    (common random numbers) and turns the node by the J2 nodal rate (0.944 deg/day at the paper's
+    orbit, README "Two-year life"; tolerance 1 %: drag and the Sun-Moon tilt change it by less)."""
+    from gnbverify.checks.lifetime import MONTH
+    from gnbverify.config.sweep import epoch_seconds
+    from gnbverify.constants import JULIAN_YEAR
+    from gnbverify.execution import lifetime as life
+    from gnbverify.execution.plan import case_spec
+    from gnbverify.execution.scenarios import load_scenarios
+    from gnbverify.orbit.lifetime import scenario_lifetime
+    from gnbverify.simulation.build import initial_orbit
+
+    root = Path(__file__).resolve().parents[1]
+    source = load_scenarios([root / "scenarios" / "verification" / "pointing.yaml"])["pointing_mc"]
+    run = scenario_lifetime(source.scenario, years=1.0)
+    epochs = life._epochs(run, JULIAN_YEAR, 6 * MONTH, False)
+    assert [e.reasons for e in epochs] == [("month 0",), ("month 6",), ("month 12",)]
+    at0, at6 = (life.epoch_source(source, run, e, {"quick": 1, "full": 8}) for e in epochs[:2])
+    for a, b in zip(initial_orbit(at0.scenario), initial_orbit(source.scenario)):
+        np.testing.assert_allclose(a, b, rtol=0, atol=1e-6)
+    nominal, later = case_spec(source, 0, "quick"), case_spec(at6, 0, "quick")
+    assert later.drawn.pop("epoch") == epoch_seconds(at6.scenario.epoch) == epoch_seconds(source.scenario.epoch) + epochs[1].t_s
+    nominal.drawn.pop("epoch")
+    assert later.drawn == nominal.drawn and later.seed == nominal.seed
+    node_turn = np.degrees(np.mod(at6.scenario.orbit.raan - at0.scenario.orbit.raan, 2 * np.pi))
+    assert node_turn == pytest.approx(0.944 * epochs[1].t_s / DAY % 360.0, rel=1e-2)
+    assert at6.scenario.sweep.monte_carlo.cases == {"quick": 1, "full": 8}

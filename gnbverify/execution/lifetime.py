@@ -457,9 +457,5 @@ def finish(data):
     return data
 
 
-def aggregates(requirements: Sequence[Requirement]) -> list[Requirement]:
-    return [r for r in requirements if r.active and r.check.aggregate]
-
-
 __all__ = ["AltitudeBudget", "Epoch", "EpochRow", "LABEL", "LifeDesign", "LifeResult", "check", "epoch_elements",
            "epoch_source", "expand", "finish", "judge_life", "momentum_at", "variant_id"]
