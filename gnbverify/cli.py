@@ -118,7 +118,8 @@ def _summary(data, quiet: bool, case: str | None = None) -> None:
         if case:
             _case_lines(data)
     for rid, why in data.plan.left_out.items():
-        print(f"gnbverify: note: {rid} is not run by --case {case}: {why}", file=sys.stderr)
+        by = f" by --case {case}" if case else " in this profile"
+        print(f"gnbverify: note: {rid} is not run{by}: {why}", file=sys.stderr)
     if not data.complete:
         p = data.provenance
         print(f"gnbverify: INCOMPLETE: interrupted after {p['cases_finished']} of {p['cases_planned']} cases; the "

@@ -311,7 +311,10 @@ def prepare(cfg: RunConfig, *, lifetime: bool = True, left_out_reason: str = LIF
                               f"{suggest(sid, order)}", field="case")
         make_case(sources[sid], index, cfg.profile, cfg.seed)
         order, indices = [sid], {sid: range(index, index + 1)}
-        left_out = {r.id: f"it does not use scenario '{sid}'" for r in selected if r.active and sid not in r.cfg.scenarios}
+        others = {r.id for r in variants if sid not in r.cfg.scenarios}  # the other epochs' variants: not named
+        left_out = {r.id: "it is judged over all its epochs; one case gives no verdict" if r.check.aggregate else
+                    f"it does not use scenario '{sid}'" for r in selected
+                    if r.active and r.id not in others and (r.check.aggregate or sid not in r.cfg.scenarios)}
         selected = [r for r in selected if r.active and not r.check.aggregate and sid in r.cfg.scenarios]
         designs = []
     else:

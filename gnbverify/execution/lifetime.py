@@ -201,7 +201,8 @@ def _epochs(run, span: float, step: float, extremes: bool) -> list[Epoch]:
     n = int(np.floor(span / step + 1e-9))
     for k in range(n + 1):
         day = int(round(k * step / SECONDS_PER_DAY))
-        times.setdefault(day, []).append(f"month {k * step / MONTH:.3g}")
+        if day <= days[-1]:  # a life that re-enters ends its table early (the altitude budget fails it)
+            times.setdefault(day, []).append(f"month {k * step / MONTH:.3g}")
     if extremes:
         for row in extreme_epochs(run).itertuples():
             times.setdefault(int(round(row.t_days)), []).append(row.kind)

@@ -42,7 +42,7 @@ nav a { margin-right: 1em; }
 <code>{{ provenance.single_case }}</code> (a reproduction, not a verification){% endif %}.
 {{ totals.cases }} cases run, {{ totals.errors }} crashed. Overall: <span class="verdict {{ totals.css }}">{{ totals.overall }}</span>
 (exit code {{ exit_code }}).</p>
-{% if left_out %}<p class="flag">Not run by <code>--case</code>: {% for rid, why in left_out.items() %}{{ rid }} ({{ why }}){% if not loop.last %}; {% endif %}{% endfor %}.</p>{% endif %}
+{% if left_out %}<p class="flag">Not run{% if provenance.single_case %} by <code>--case</code>{% else %} in this profile{% endif %}: {% for rid, why in left_out.items() %}{{ rid }} ({{ why }}){% if not loop.last %}; {% endif %}{% endfor %}.</p>{% endif %}
 <p>Probability is the fraction of cases a metric must be contained in; confidence is the statistical confidence
 with which the finite sample shows it (Clopper-Pearson lower bound on the success probability). Cases are grouped by
 scenario and grid point; the verdict is the worst group's. Verdicts: PASS, FAIL, INCONCLUSIVE (too few cases), ERROR
