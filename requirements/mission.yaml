@@ -137,7 +137,7 @@ requirements:
       eclipses with it) and that date's Sun, Moon and field. Epochs: every 3 months in the quick
       profile, monthly in the full one, plus the days of extreme beta angle and longest eclipse.
       Each epoch runs 1 case per scenario (quick) or 8 (full, the scenarios' quick count: 852 per
-      scenario and epoch, the count a 99.73 %/90 % PASS needs, would be ~50 000 cases), with each
+      scenario and epoch, the count a 99.73 %/90 % PASS needs, would be ~46 000 cases), with each
       requirement judged by its own criterion there. An epoch passes when none of them FAILS or
       errs there and the momentum budget holds (the secular disturbance momentum per orbit at the
       tracking attitude no more than the torquers' removal capacity at 0.12 A m^2 across that
