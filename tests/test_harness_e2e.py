@@ -145,6 +145,8 @@ def _dispersible():
     for spec in numeric_paths():
         if spec.path in _SKIP or len(spec.shape) > 1:
             continue
+        if spec.path.startswith("planner."):  # None without `schedule: planned` (the fixture's schedule is fixed)
+            continue                          # and read back only from a plan; value_at failed on it since issue 10
         out.append(spec)
     return out
 
