@@ -138,15 +138,14 @@ def test_a_crashing_case_is_an_error_not_dropped(tmp_path, monkeypatch):
 
 _SKIP = {"duration", "steps.truth", "steps.flight_software", "steps.log",  # the time grid itself: grid, not draws
          "orbit.ltan"}  # None by default and exclusive with orbit.raan: tests/test_dispersions.py disperses it
+_SKIP_PREFIX = ("planner.",)  # only with schedule: planned: tests/test_planning.py disperses them
 
 
 def _dispersible():
     out = []
     for spec in numeric_paths():
-        if spec.path in _SKIP or len(spec.shape) > 1:
+        if spec.path in _SKIP or spec.path.startswith(_SKIP_PREFIX) or len(spec.shape) > 1:
             continue
-        if spec.path.startswith("planner."):  # None without `schedule: planned` (the fixture's schedule is fixed)
-            continue                          # and read back only from a plan; value_at failed on it since issue 10
         out.append(spec)
     return out
 
