@@ -118,7 +118,8 @@ def _summary(data, quiet: bool, case: str | None = None) -> None:
         if case:
             _case_lines(data)
     for rid, why in data.plan.left_out.items():
-        print(f"gnbverify: note: {rid} is not run by --case {case}: {why}", file=sys.stderr)
+        by = f" by --case {case}" if case else " in this profile"
+        print(f"gnbverify: note: {rid} is not run{by}: {why}", file=sys.stderr)
     if not data.complete:
         p = data.provenance
         print(f"gnbverify: INCOMPLETE: interrupted after {p['cases_finished']} of {p['cases_planned']} cases; the "
@@ -276,11 +277,15 @@ def cmd_validate(args: argparse.Namespace) -> int:
     from .execution.harness import RunConfig, prepare
 
     counts = {}
+    why = "its epochs come from the long-term orbit, propagated when it runs"
     for profile in PROFILES:
-        plan = prepare(RunConfig(tuple(args.paths), tuple(args.scenarios or ["scenarios"]), profile=profile))
+        plan = prepare(RunConfig(tuple(args.paths), tuple(args.scenarios or ["scenarios"]), profile=profile),
+                       lifetime=False, left_out_reason=why)
         counts[profile] = plan.expand_all()
     print(f"OK: {len(plan.requirements)} requirements, {len(plan.calls)} scenarios, "
           f"{counts['quick']} quick / {counts['full']} full cases")
+    if plan.left_out:  # lifetime requirements: configuration checked, epochs not expanded
+        print(f"OK: {', '.join(plan.left_out)} checked; {why} (not counted above)")
     if register_files(args.paths):  # the assumption register, and every case of every variant
         sens = prepare(RunConfig(tuple(args.paths), tuple(args.scenarios or ["scenarios"]), profile="sensitivity"))
         print(f"OK: {len(sens.sensitivity.assumptions)} assumptions, {len(sens.sensitivity.variants)} variants, "
@@ -291,7 +296,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
 def cmd_list(args: argparse.Namespace) -> int:
     """``gnbverify list``: one line per requirement."""
     from .execution.harness import load_configuration
-    from .execution.plan import case_count
+    from .execution.plan import case_count, grid_points, mc_cases
 
     requirements, sources = load_configuration(args.paths, args.scenarios or ["scenarios"])
     for r in requirements:
@@ -304,7 +309,12 @@ def cmd_list(args: argparse.Namespace) -> int:
         if not r.active:
             print(f"{c.id:<14} {c.level:<6} {c.status:<8} {c.text}{parent}")
             continue
-        n = {p: sum(case_count(sources[s].scenario, p) for s in c.scenarios) for p in ("quick", "full")}
+        if r.check.aggregate:  # per epoch, the epochs' count known once the life is propagated
+            per = {p: sum(min(r.params.cases(p), mc_cases(sources[s].scenario, p)) * len(grid_points(sources[s].scenario))
+                          for s in c.scenarios) for p in ("quick", "full")}
+            n = {p: f"{per[p]} per epoch" for p in per}
+        else:
+            n = {p: sum(case_count(sources[s].scenario, p) for s in c.scenarios) for p in ("quick", "full")}
         crit = "" if c.criterion is None else f" P={c.criterion.probability:g} C={c.criterion.confidence:g}"
         params = " ".join(f"{k}={_yaml_value(v)}" for k, v in c.params.items())
         print(f"{c.id:<14} {c.level:<6} {c.check}({params}) {r.check.compare} {c.threshold}{crit}  "

@@ -57,7 +57,7 @@ def _sort_value(x: float | None) -> str:
 def _cases_frame(data, parameters: list[Parameter]) -> pd.DataFrame:
     """``cases.csv``: every case in plan order, each requirement's metric (threshold's unit) and
     result, grid values as written, one column per drawn component and derived quantity."""
-    reqs = [r for r in data.plan.requirements if r.active]
+    reqs = [r for r in data.plan.requirements if r.per_case]
     rows = []
     for o in data.outcomes:
         s = o.spec
@@ -89,7 +89,7 @@ def _cases_frame(data, parameters: list[Parameter]) -> pd.DataFrame:
 def _case_table(data, by_req: dict) -> dict:
     """The HTML case table: one row per case with each requirement's metric, its series and the
     commands that reproduce it (the page's script sorts and filters it)."""
-    reqs = [r for r in data.plan.requirements if r.active]
+    reqs = [r for r in data.plan.requirements if r.per_case]
     cells = {r.id: {c.case_id: c for c in by_req.get(r.id, [])} for r in reqs}
     grids = grids_of(data.outcomes)
     rows = []
@@ -307,7 +307,8 @@ def _html(data, cases_by_req, analysis) -> str:
     return env.from_string(TRACEABILITY_HTML).render(
         run_id=data.run_id, rows=rows, provenance=data.provenance, totals=totals, exit_code=data.exit_code,
         snapshot=_snapshot(data), tree=requirement_tree(data), case_table=_case_table(data, cases_by_req),
-        left_out=data.plan.left_out, assumptions_section=_assumptions_section(data))
+        left_out=data.plan.left_out, assumptions_section=_assumptions_section(data),
+        lifetime_section=_lifetime_section(data))
 
 
 def _walk(nodes: list[dict]):
@@ -345,6 +346,13 @@ def _assumptions_section(data) -> str:
     return section(data.sensitivity)
 
 
+def _lifetime_section(data) -> str:
+    """Each ``lifetime`` requirement's epochs (HTML id ``lifetime``), empty without one."""
+    from .lifetime import section
+
+    return section(getattr(data, "lifetime", {}), data.plan)
+
+
 def write_report(data) -> Path:
     """Write the report files into the run folder (all or nothing) and point ``<out>/latest`` at
     it; returns the folder. Raises :class:`~gnbverify.reports.files.OutputError` when the files
@@ -360,6 +368,11 @@ def write_report(data) -> Path:
         "junit.xml": lambda p: _junit(data).write(p, encoding="utf-8", xml_declaration=True),
         "traceability.html": lambda p: p.write_text(_html(data, data.case_metrics, analysis), encoding="utf-8"),
     }
+    if getattr(data, "lifetime", None):  # lifetime requirements: their epochs
+        from . import lifetime
+
+        results["lifetime"] = lifetime.results(data.lifetime)
+        writers["lifetime.csv"] = lambda p: lifetime.frame(data.lifetime).to_csv(p, index=False)
     if getattr(data, "sensitivity", None) is not None:  # the sensitivity profile: its table and findings
         from . import sensitivity
 
