@@ -71,6 +71,7 @@ from __future__ import annotations
 
 import enum
 from dataclasses import dataclass, field
+from functools import lru_cache
 from typing import NamedTuple
 
 import numpy as np
@@ -708,6 +709,19 @@ class StarTrackerQuaternionReading:
         return self.status == TrackerStatus.OK
 
 
+@lru_cache(maxsize=16)
+def onboard_catalog(name: str, vmag_limit: float, min_separation: float, half_angle: float,
+                    n_side: int) -> tuple[StarCatalog, SkyIndex]:
+    """The onboard catalogue of a named catalogue (:func:`load_catalog`: brighter than
+    ``vmag_limit``, the fainter of every pair closer than ``min_separation`` dropped) and its
+    :class:`SkyIndex` for cones of ``half_angle`` with ``n_side`` cells per cube face.
+
+    Cached per argument set: every case of a run with the same star tracker shares one index
+    (building it is most of a case's set-up). The arrays are shared, and nothing writes them."""
+    cat = load_catalog(name).brighter_than(vmag_limit).without_close_companions(min_separation)
+    return cat, SkyIndex.build(cat.unit_vectors_eci, half_angle, n_side)
+
+
 def sensor_x_axis(boresight_body: np.ndarray) -> np.ndarray:
     """Detector x axis: the body axis least aligned with the boresight, made normal to it."""
     b = np.asarray(boresight_body, dtype=float)
@@ -733,10 +747,13 @@ class StarTracker:
     ) -> None:
         self.params = params
         self.rng = np.random.default_rng(seed)
-        source = catalog if catalog is not None else load_catalog(params.catalog)
-        self.catalog = source.brighter_than(params.vmag_limit).without_close_companions(params.min_separation)
-        """Onboard catalogue, brightest first; the kernels' star indices refer to it."""
-        self.index = SkyIndex.build(self.catalog.unit_vectors_eci, 0.5 * params.fov, params.index_cells_per_face)
+        # the onboard catalogue, brightest first (the kernels' star indices refer to it), and its sky index
+        if catalog is None:
+            self.catalog, self.index = onboard_catalog(params.catalog, params.vmag_limit, params.min_separation,
+                                                       0.5 * params.fov, params.index_cells_per_face)
+        else:
+            self.catalog = catalog.brighter_than(params.vmag_limit).without_close_companions(params.min_separation)
+            self.index = SkyIndex.build(self.catalog.unit_vectors_eci, 0.5 * params.fov, params.index_cells_per_face)
         b = np.asarray(params.boresight_body, dtype=float)
         self.boresight_body = np.ascontiguousarray(b / np.linalg.norm(b))
         self.x_sensor_body = np.ascontiguousarray(sensor_x_axis(self.boresight_body))

@@ -385,9 +385,10 @@ def timeseries_columns(rows: np.ndarray, n_wheels: int, target_names: list[str])
         values = np.asarray(rows[f.name], dtype=float)
         names = column_names(f, n_wheels)
         if f.labels == "targets":
-            out[names[0]] = [target_names[int(k)] if k >= 0 else "" for k in values]
+            out[names[0]] = [target_names[k] if k >= 0 else "" for k in values.astype(np.int64).tolist()]
         elif f.labels is not None:
-            out[names[0]] = [f.labels(int(c)).name for c in values]
+            name_of = {int(m): m.name for m in f.labels}
+            out[names[0]] = [name_of[c] for c in values.astype(np.int64).tolist()]
         elif f.boolean:
             out[names[0]] = values > 0.5
         else:

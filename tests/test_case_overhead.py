@@ -1,0 +1,50 @@
+"""Per-case set-up shared across cases (issue 12, speed): the shortcuts change no number.
+
+The star tracker's onboard catalogue and sky index are built once per (catalogue, magnitude
+limit, separation, field of view, cells) and shared by every case
+(:func:`gnbverify.sensors.star_tracker.onboard_catalog`); a case built on the shared index must
+give the same results, bit for bit, as one built on its own.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from gnbverify.config.scenario import Scenario
+from gnbverify.sensors import star_tracker as st_module
+from gnbverify.sensors.catalog import load_catalog
+from gnbverify.sensors.star_tracker import SkyIndex, StarTracker, StarTrackerParams
+from gnbverify.simulation import simulate
+
+
+def test_shared_index_is_the_one_a_case_would_build():
+    p = StarTrackerParams()
+    a, b = StarTracker(p, seed=1), StarTracker(p, seed=2)
+    assert a.index is b.index  # shared
+    own = StarTracker(p, seed=1, catalog=load_catalog(p.catalog))  # an explicit catalogue builds its own
+    assert own.index is not a.index
+    for name in ("star_eci", "cell_start", "cell_stars"):
+        assert np.array_equal(getattr(own.index, name), getattr(a.index, name)), name
+    assert np.array_equal(own.catalog.hr, a.catalog.hr)
+    # a different field of view is another index, not the cached one
+    wide = StarTracker(StarTrackerParams(fov=np.radians(40.0)), seed=1)
+    assert wide.index is not a.index and wide.index.half_angle == np.radians(20.0)
+    fresh = SkyIndex.build(wide.catalog.unit_vectors_eci, np.radians(20.0), p.index_cells_per_face)
+    assert np.array_equal(fresh.cell_stars, wide.index.cell_stars)
+
+
+def test_case_on_the_shared_index_is_bit_identical(monkeypatch):
+    """The same case with the index built for it (the code before the cache) and with the shared
+    one: every logged number, event and per-mode extreme identical."""
+    s = Scenario(id="cache", epoch="2026-03-20T12:00:00Z", duration="12 min", orbit={"raan": "337.5 deg"},
+                 initial={"quaternion": [0, 0, 0, 1], "rate": ["0.1 deg/s", "-0.05 deg/s", "0.05 deg/s"]},
+                 sensors={"star_tracker": {"startup_time": "0 s"}}, flight_software={"initial_mode": "acquire"},
+                 steps={"log": "1 s"}, targets=[{"name": "Alpha Circini"}])
+    shared = simulate(s, case=3)
+    monkeypatch.setattr(st_module, "onboard_catalog", st_module.onboard_catalog.__wrapped__)  # uncached
+    own = simulate(s, case=3)
+    assert (shared.timeseries["st_status"] == "OK").any()  # the index was used
+    pd.testing.assert_frame_equal(shared.timeseries, own.timeseries, check_exact=True)
+    pd.testing.assert_frame_equal(shared.events, own.events, check_exact=True)
+    pd.testing.assert_frame_equal(shared.peaks, own.peaks, check_exact=True)
