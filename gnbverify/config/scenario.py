@@ -280,18 +280,39 @@ class ModelsCfg(_Model):
     """Degree of the true IGRF."""
 
 
-class StepsCfg(_Model):
-    """Truth integration step, flight-software period and logging period."""
+FSW_MODES = ("detumble", "acquire", "track", "repoint", "safe_hold")
+"""The flight-software modes by name (:class:`gnbverify.simulation.modes.Mode`, lower case)."""
 
-    truth: Duration = "0.1 s"
+
+class StepsCfg(_Model):
+    """Truth integration step (per flight-software mode), flight-software period and logging period.
+
+    The truth model takes ``truth_by_mode[mode]`` RK4 steps while the flight software is in that
+    mode and ``truth`` in the other modes; the mode of a tick is the one the flight software
+    leaves it in, so the step changes only at tick boundaries, where the commands change (they
+    are held over the tick). The defaults are the convergence study's (README, "Numerical
+    convergence"; ``benchmarks/convergence.py``): 0.5 s, and 0.1 s while detumbling.
+    """
+
+    truth: Duration = "0.5 s"
+    truth_by_mode: dict[Literal[FSW_MODES], Duration] = {"detumble": "0.1 s"}
     flight_software: Duration = "1 s"
     log: Duration = "10 s"
+
+    def truth_step(self, mode: str) -> float:
+        """The truth step [s] in flight-software mode ``mode`` (a name of :data:`FSW_MODES`)."""
+        return self.truth_by_mode.get(mode, self.truth)
 
     @model_validator(mode="after")
     def _multiples(self):
         for name in ("truth", "flight_software", "log"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"steps.{name} must be positive, got {getattr(self, name):g} s")
+        for mode, step in self.truth_by_mode.items():
+            ratio = self.flight_software / step if step > 0 else 0.0
+            if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
+                raise ValueError(f"steps.flight_software must be a positive whole multiple of steps.truth_by_mode."
+                                 f"{mode} (a positive step), got {step:g} s")
         for name in ("flight_software", "log"):
             ratio = getattr(self, name) / (self.truth if name == "flight_software" else self.flight_software)
             if getattr(self, name) <= 0 or abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
@@ -556,12 +577,13 @@ class Scenario(_Model):
     def _consistent(self):
         c = self.spacecraft
         slope = c.wheel_coulomb_friction / c.wheel_friction_speed + c.wheel_viscous_friction
-        if self.steps.truth * slope / c.wheel_inertia >= RK4_STABILITY:
+        step = max([self.steps.truth, *self.steps.truth_by_mode.values()])
+        if step * slope / c.wheel_inertia >= RK4_STABILITY:
             raise ValueError(
-                f"wheel friction too stiff for the truth step: steps.truth x (wheel_coulomb_friction / "
+                f"wheel friction too stiff for the truth step: the longest truth step x (wheel_coulomb_friction / "
                 f"wheel_friction_speed + wheel_viscous_friction) / wheel_inertia = "
-                f"{self.steps.truth * slope / c.wheel_inertia:.3g}, RK4 needs < {RK4_STABILITY} (raise "
-                "spacecraft.wheel_friction_speed or shorten steps.truth)")
+                f"{step * slope / c.wheel_inertia:.3g}, RK4 needs < {RK4_STABILITY} (raise "
+                "spacecraft.wheel_friction_speed or shorten steps.truth / steps.truth_by_mode)")
         if len(self.initial.wheel_momentum) != len(self.spacecraft.wheel_axes):
             raise ValueError(
                 f"initial.wheel_momentum has {len(self.initial.wheel_momentum)} entries for "

@@ -374,15 +374,16 @@ def build_case(s: Scenario, seed: int = 0) -> CaseModel:
     errors = ActuatorErrorParams.from_config(s.spacecraft)
     sc = with_actuator_errors(nominal, errors, np.random.default_rng(np.random.SeedSequence(seed).spawn(4)[3]))
     steps = s.steps
-    n_sub = int(round(steps.flight_software / steps.truth))
+    dt_mode = np.array([steps.truth_step(mode.name.lower()) for mode in Mode], dtype=float)
+    n_sub = np.array([int(round(steps.flight_software / h)) for h in dt_mode], dtype=np.int64)
     log_every = int(round(steps.log / steps.flight_software))
     n_ticks = int(np.ceil(s.duration / steps.flight_software - 1e-9))
     m = s.models
     switches = {f.name: getattr(m, f.name) for f in fields(TruthOptions) if f.name != "eclipse"}
     options = TruthOptions(**switches, eclipse=EclipseModel[m.eclipse.upper()])
     truth_model = TruthModel(s.epoch, n_ticks * steps.flight_software + 120.0, sc, options)
-    truth = Truth(truth_model.flags, truth_model.params, truth_model.eph, truth_model.atm, float(steps.truth), n_sub,
-                  float(sc.wheels.inertia))
+    truth = Truth(truth_model.flags, truth_model.params, truth_model.eph, truth_model.atm, dt_mode, n_sub,
+                  float(steps.flight_software), float(sc.wheels.inertia))
     r0, v0 = initial_orbit(s)
     ini = s.initial
     state0 = truth_model.initial_state(r0, v0, np.array(ini.quaternion), np.array(ini.rate),
@@ -459,7 +460,9 @@ def built_parameters(case: CaseModel) -> dict[str, object]:
         "initial.rate": tuple(case.state0[I_W : I_W + 3]),
         "initial.wheel_momentum": tuple(case.state0[I_H:]),
         "models.density_scale": float(p["density_scale"]),
-        "steps.truth": case.truth.dt,
+        # the step of the modes without their own (steps.truth_by_mode)
+        "steps.truth": next((float(case.truth.dt[m]) for m in Mode if m.name.lower() not in
+                             case.scenario.steps.truth_by_mode), case.scenario.steps.truth),
         "steps.flight_software": fsw.dt,
         "steps.log": fsw.dt * case.log_every,
         # Sun sensors: the kernel's tangents, pixel pitch and noise, inverted (SunSensorParams)

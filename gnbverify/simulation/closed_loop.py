@@ -4,7 +4,8 @@ Per tick ``k`` at ``t_k = k * dt_fsw``: sample the sensors on the true state
 (:func:`~gnbverify.simulation.sensing.sense_nb`), run the flight software on that record alone
 (:func:`~gnbverify.simulation.flight_software.flight_software_tick_nb`), log a row every
 ``log_every`` ticks, then integrate the truth model over ``n_sub`` RK4 steps with the commands
-held (zero-order hold). One call runs a whole case, so a case costs no Python overhead per tick.
+held (zero-order hold), ``n_sub`` and the step being those of the mode the tick leaves the
+software in (``steps.truth_by_mode``: the step changes only at a tick, with the commands). One call runs a whole case, so a case costs no Python overhead per tick.
 
 The log row (:data:`LOG_ROW`) is the observer's view: it may compare truth and estimate
 (pointing, knowledge and attitude errors); it is declared once, by :data:`LOG_FIELDS`, from which
@@ -256,7 +257,7 @@ def log_row_nb(row, state, truth, sensors, so, fs, cmd, mission, hold):
     diags = np.zeros(1, dtype=DIAGNOSTICS)
     tau = np.empty(nw)
     m = np.empty(3)
-    diagnostics_nb(t, state, cmd, truth.dt, truth.flags, truth.params, truth.eph, truth.atm, diags, tau, m)
+    diagnostics_nb(t, state, cmd, truth.dt[fs.mode], truth.flags, truth.params, truth.eph, truth.atm, diags, tau, m)
     r = state[I_R : I_R + 3].copy()
     q = state[I_Q : I_Q + 4].copy()
     w = state[I_W : I_W + 3].copy()
@@ -335,7 +336,7 @@ def log_row_nb(row, state, truth, sensors, so, fs, cmd, mission, hold):
 
 @njit(cache=True)
 def run_closed_loop_nb(state, truth, sensors, noise, fsw, mission, log, k0, k1):
-    """Run flight-software ticks ``k0 .. k1-1`` of ``truth.n_sub`` truth steps each.
+    """Run flight-software ticks ``k0 .. k1-1``, each followed by ``truth.n_sub[mode]`` truth steps.
 
     ``state`` (truth, :mod:`gnbverify.dynamics.truth` layout) and ``fsw.state`` are advanced in
     place; ``log`` receives a row every ``log.every`` ticks, the mode transitions and, at every
@@ -348,7 +349,7 @@ def run_closed_loop_nb(state, truth, sensors, noise, fsw, mission, log, k0, k1):
     # the sensor record is taken out of its array at every use: a record does not keep the array
     # numba made for it alive
     sensed = np.zeros(1, dtype=SENSOR_OUTPUTS)
-    dt_fsw = truth.n_sub * truth.dt
+    dt_fsw = truth.dt_fsw
     for k in range(k0, k1):
         t = k * dt_fsw
         sense_nb(t, k, state, truth, sensors, noise, cmd, sensed[0])
@@ -366,7 +367,9 @@ def run_closed_loop_nb(state, truth, sensors, noise, fsw, mission, log, k0, k1):
         if k % log.every == 0 and counts.rows < log.rows.shape[0]:
             log_row_nb(log.rows[counts.rows], state, truth, sensors, sensed[0], fs, cmd, mission, log.hold)
             counts.rows += 1
-        integrate_nb(state, t, truth.dt, truth.n_sub, cmd, truth.flags, truth.params, truth.eph, truth.atm)
+        # the truth step of the mode the tick left the software in (it changes only here, at a tick)
+        integrate_nb(state, t, truth.dt[fs.mode], truth.n_sub[fs.mode], cmd, truth.flags, truth.params, truth.eph,
+                     truth.atm)
 
 
 def column_names(field: LogField, n_wheels: int) -> list[str]:

@@ -69,10 +69,12 @@ class Truth(NamedTuple):
     eph: Ephemeris
     atm: AtmosphereTable
     """Density against altitude."""
-    dt: float
-    """Truth integration step [s]."""
-    n_sub: int
-    """Truth steps per flight-software tick."""
+    dt: np.ndarray
+    """Truth integration step [s] in each flight-software mode (index = :class:`~gnbverify.simulation.modes.Mode` code)."""
+    n_sub: np.ndarray
+    """Truth steps per flight-software tick in each mode (int64; ``n_sub * dt`` is the period)."""
+    dt_fsw: float
+    """Flight-software period [s]."""
     wheel_inertia: float
     """Rotor inertia about its spin axis [kg m^2] (for the tachometers)."""
 
