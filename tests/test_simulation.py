@@ -207,7 +207,9 @@ def _paper_metrics(name: str) -> dict[str, float]:
 # PD law a standing error of c / k_p ~ 0.24 deg (TRACK RMS 0.03 -> 0.22 deg on both targets);
 # idle rotors dragged by the tumbling body read 0.05 mNms in detumbling. The tolerance is not the
 # model's accuracy: the closed loop amplifies last-bit differences (another CPU's floating-point
-# contraction) at its thresholds, and 1 % covers that.
+# contraction) at its thresholds, and 1 % covers that. Issue 12's default truth step of 0.5 s
+# outside DETUMBLE (0.1 s before) moved none of them by more than 1.2e-5 (relative): within their
+# five digits, so they stay (benchmarks/convergence.py: at most 1.3e-5 of any margin).
 PINNED = {
     "paper_detumble": {"track_fraction": 0.0, "wheel_peak_mNms": 0.04822, "detumbled_after_h": 3.55},
     "paper_track_alpha_circini": {"track_fraction": 0.28392, "wheel_peak_mNms": 0.56446, "detumbled_after_h": 0.0,
