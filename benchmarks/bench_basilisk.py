@@ -3,15 +3,16 @@
 Run: ``python benchmarks/bench_basilisk.py [--truth-step S] [--fsw-period S]`` (needs the
 ``bench`` extra, which installs Basilisk). Both sides simulate the same 200 minutes of the
 paper's slew-and-track case (``scenarios/paper_track_alpha_circini.yaml``) on one core, timed
-best of ``--repeats`` (default 3), the two codes alternating so that both see the same load.
+the median of ``--repeats`` (default 3) runs, the two codes alternating so that both see the
+same load; wall and CPU seconds.
 
 * gnbverify: ``build_case`` + ``run_case`` of the scenario, every truth model on (J2, drag,
   SRP, Moon; gravity-gradient, drag, SRP and residual-dipole torques, magnetorquers), six sun
   sensors, magnetometer, star tracker with its sky index, TRIAD/QUEST, rate filter, mode logic,
   Lyapunov control and momentum dumping at the flight-software period, logged every second.
-  Timed twice: at Basilisk's steps (0.1 s truth, 1 s flight software: the equal-step
-  comparison) and at ``--truth-step`` / ``--fsw-period`` (default: the scenario schema's
-  default steps, i.e. what ``gnbverify run`` uses).
+  Timed twice: at Basilisk's steps (0.1 s truth in every mode, 1 s flight software: the
+  equal-step comparison) and at ``--truth-step`` / ``--fsw-period`` (default: the scenario
+  schema's default steps, i.e. what ``gnbverify run`` uses: 0.5 s, 0.1 s while detumbling).
 * Basilisk: ``Spacecraft`` (GNB mass and inertia) with three ``BalancedWheels`` reaction wheels,
   ``GravityGradientEffector``, Earth point mass + J2 (degree-2 spherical harmonics), drag
   (``ExponentialAtmosphere`` + ``FacetDragDynamicEffector`` on the six faces), RK4 at 0.1 s;
@@ -175,25 +176,38 @@ def build_basilisk(case, duration: float, dt: float, fsw_period: float):
     return sim
 
 
-def _steps(scenario, truth: float, fsw_period: float):
+def _steps(scenario, truth: float, fsw_period: float, by_mode: dict):
     log = max(scenario.steps.log, fsw_period)
     log = fsw_period * max(1, round(log / fsw_period))
-    return scenario.model_copy(update={"steps": StepsCfg(truth=f"{truth} s", flight_software=f"{fsw_period} s", log=f"{log} s")})
+    steps = StepsCfg(truth=f"{truth} s", truth_by_mode={m: f"{h} s" for m, h in by_mode.items()},
+                     flight_software=f"{fsw_period} s", log=f"{log} s")
+    return scenario.model_copy(update={"steps": steps})
+
+
+def _timed(function) -> tuple[float, float]:
+    """(wall, CPU) seconds of one call."""
+    w, c = time.perf_counter(), time.process_time()
+    function()
+    return time.perf_counter() - w, time.process_time() - c
 
 
 def main() -> None:
     default = StepsCfg()
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--truth-step", type=float, default=default.truth, help=f"gnbverify truth step [s] (default {default.truth})")
+    ap.add_argument("--truth-step", type=float, default=None,
+                    help=f"gnbverify truth step [s] in every mode (default: the default steps, {default.truth} s and "
+                         + ", ".join(f"{m} {h} s" for m, h in default.truth_by_mode.items()) + ")")
     ap.add_argument("--fsw-period", type=float, default=default.flight_software,
                     help=f"gnbverify flight-software period [s] (default {default.flight_software})")
     ap.add_argument("--repeats", type=int, default=3)
     args = ap.parse_args()
 
     base = load_scenario_file(SCENARIO)[0]
-    variants = {"gnbverify, equal steps": (BSK_TRUTH_STEP, BSK_FSW_PERIOD)}
-    if (args.truth_step, args.fsw_period) != (BSK_TRUTH_STEP, BSK_FSW_PERIOD):
-        variants["gnbverify, chosen steps"] = (args.truth_step, args.fsw_period)
+    variants = {"gnbverify, equal steps": (BSK_TRUTH_STEP, BSK_FSW_PERIOD, {})}
+    if args.truth_step is None:
+        variants["gnbverify, default steps"] = (default.truth, args.fsw_period, dict(default.truth_by_mode))
+    else:
+        variants["gnbverify, chosen steps"] = (args.truth_step, args.fsw_period, {})
     scenarios = {name: _steps(base, *st) for name, st in variants.items()}
     duration = base.duration
     print(f"{base.id}: {duration:.0f} s simulated; {platform.processor() or platform.machine()}, "
@@ -201,30 +215,29 @@ def main() -> None:
     for s in scenarios.values():
         run_case(build_case(s, 0))  # compile / load numba's cache
 
-    best = {name: (np.inf, np.inf) for name in ["basilisk", *scenarios]}
+    times: dict[str, list] = {name: [] for name in ["basilisk", *scenarios]}
     for _ in range(args.repeats):
-        w0 = time.perf_counter()
-        sim = build_basilisk(build_case(base, 0), duration, BSK_TRUTH_STEP, BSK_FSW_PERIOD)
-        w1 = time.perf_counter()
-        sim.ExecuteSimulation()
-        w2 = time.perf_counter()
-        best["basilisk"] = (min(best["basilisk"][0], w1 - w0), min(best["basilisk"][1], w2 - w1))
+        holder = {}
+        build = _timed(lambda: holder.update(sim=build_basilisk(build_case(base, 0), duration, BSK_TRUTH_STEP,
+                                                                 BSK_FSW_PERIOD)))
+        times["basilisk"].append((build, _timed(holder["sim"].ExecuteSimulation)))
         for name, s in scenarios.items():
-            w0 = time.perf_counter()
-            case = build_case(s, 0)
-            w1 = time.perf_counter()
-            run_case(case)
-            w2 = time.perf_counter()
-            best[name] = (min(best[name][0], w1 - w0), min(best[name][1], w2 - w1))
+            build = _timed(lambda: holder.update(case=build_case(s, 0)))
+            times[name].append((build, _timed(lambda: run_case(holder["case"]))))
 
-    steps = {"basilisk": (BSK_TRUTH_STEP, BSK_FSW_PERIOD), **variants}
-    rate_bsk = duration / best["basilisk"][1]
-    print(f"{'':<26} {'truth s':>8} {'fsw s':>6} {'build s':>8} {'run s':>7} {'sim s / wall s':>15} {'x Basilisk':>11}")
-    for name, (b, r) in best.items():
+    steps = {"basilisk": (BSK_TRUTH_STEP, BSK_FSW_PERIOD), **{k: v[:2] for k, v in variants.items()}}
+    med = {name: np.median(np.array([[b[0], r[0], r[1]] for b, r in t]), axis=0) for name, t in times.items()}
+    rate_bsk, cpu_bsk = duration / med["basilisk"][1], med["basilisk"][2]
+    print(f"medians of {args.repeats}, one core ('x Basilisk': wall-time ratio; 'CPU x': CPU-time ratio):")
+    print(f"{'':<26} {'truth s':>8} {'fsw s':>6} {'build s':>8} {'run s':>7} {'run CPU s':>9} {'sim s / wall s':>15} "
+          f"{'x Basilisk':>11} {'CPU x':>6}")
+    for name, (b, r, c) in med.items():
         rate = duration / r
-        print(f"{name:<26} {steps[name][0]:>8.3g} {steps[name][1]:>6.3g} {b:>8.2f} {r:>7.2f} {rate:>15,.0f} {rate / rate_bsk:>11.1f}")
-    if len(variants) == 1:
-        print("(the chosen gnbverify steps are the equal steps: --truth-step/--fsw-period select others)")
+        truth = f"{steps[name][0]:g}" + ("*" if variants.get(name, (0, 0, {}))[2] else "")
+        print(f"{name:<26} {truth:>8} {steps[name][1]:>6.3g} {b:>8.2f} {r:>7.2f} {c:>9.2f} {rate:>15,.0f} "
+              f"{rate / rate_bsk:>11.1f} {cpu_bsk / c:>6.1f}")
+    if any(v[2] for v in variants.values()):
+        print("* and " + ", ".join(f"{m} {h:g} s" for m, h in default.truth_by_mode.items()) + " (steps.truth_by_mode)")
     print(f"load average at end {os.getloadavg()[0]:.2f}")
 
 

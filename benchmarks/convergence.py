@@ -20,9 +20,11 @@ Two comparisons per metric, each as a fraction of the requirement's margin at th
   filter's discretisation, the B-dot gain, and the number of sensor-noise draws), not an
   integration error, so part of it is the case's randomness.
 
-The fraction's denominator is ``max(|margin|, 0.1 |threshold|)``: the margin, or a tenth of the
-threshold where the margin is tiny (a metric at its threshold would otherwise give any change an
-infinite fraction). A metric the case leaves undefined (no complete orbit after the window's
+The fraction's denominator is the margin held between a tenth of the threshold and the whole
+threshold, ``min(max(|margin|, 0.1 |threshold|), |threshold|)``: a metric at its threshold would
+otherwise give any change an infinite fraction, and one failing far past it (the paper's design
+fails several pointing requirements by orders of magnitude) would hide a change that flips a
+case nearer the threshold. A metric the case leaves undefined (no complete orbit after the window's
 start in a 200 min scenario, say) is left out.
 
 The log step is the scenario's, rounded up to a whole multiple of the period where it is not one
@@ -66,7 +68,8 @@ PAPER_ANALOGUE = {
 SWEEP_CASES = (("pointing_mc", 0), ("pointing_mc", 1), ("multi_target_mc", 0), ("detumble_mc", 0))
 """(scenario id, case index in the full profile) of the sweep cases rerun."""
 DENOMINATOR_FLOOR = 0.1
-"""The fraction's denominator is at least this share of the threshold (module docstring)."""
+"""The fraction's denominator is at least this share of the threshold, at most the threshold
+(module docstring)."""
 
 
 def _cases(sources) -> list[tuple[str, object, int, str]]:
@@ -127,7 +130,7 @@ def _fractions(df: pd.DataFrame, reqs: dict) -> pd.DataFrame:
                     continue
                 m_ref = float(ref.metric_si.iloc[0])
                 margin = req.check.margin(m_ref, req.threshold)
-                denom = max(abs(margin), DENOMINATOR_FLOOR * abs(req.threshold))
+                denom = min(max(abs(margin), DENOMINATOR_FLOOR * abs(req.threshold)), abs(req.threshold))
                 change = row.metric_si - m_ref
                 fraction = 0.0 if change == 0 else abs(change) / denom  # an unchanged inf is no change
                 out.append({**row.to_dict(), "study": study, "unit": req.unit or "-",
@@ -189,7 +192,7 @@ def main() -> None:
         pivot = d.pivot_table(index=["group", "requirement"], columns=key, values="fraction", aggfunc="max")
         pivot = pivot[[c for c in order if c in pivot.columns]]
         pivot.columns = [_label(c) for c in pivot.columns]
-        print(f"### Largest |change| / max(|margin|, {DENOMINATOR_FLOOR:g} threshold) over the cases: {title}\n")
+        print(f"### Largest |change| / margin (within [{DENOMINATOR_FLOOR:g}, 1] x threshold) over the cases: {title}\n")
         print(_markdown(pivot.reset_index()))
         print()
     print("### Reference metrics and margins (truth step 0.05 s, period 1 s)\n")

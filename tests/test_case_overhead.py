@@ -48,3 +48,27 @@ def test_case_on_the_shared_index_is_bit_identical(monkeypatch):
     pd.testing.assert_frame_equal(shared.timeseries, own.timeseries, check_exact=True)
     pd.testing.assert_frame_equal(shared.events, own.events, check_exact=True)
     pd.testing.assert_frame_equal(shared.peaks, own.peaks, check_exact=True)
+
+
+def test_cached_unit_conversion_gives_the_same_scenario_and_errors(monkeypatch):
+    """A case's scenario is validated again from its YAML (so a drawn value is checked like a
+    written one); the quantity strings' conversion to SI is cached. The same case's scenario with
+    and without the cache is equal field for field, and a bad string is refused every time."""
+    from pathlib import Path
+
+    import pytest
+
+    from gnbverify.config import units
+    from gnbverify.execution.plan import case_scenario, case_spec
+    from gnbverify.execution.scenarios import load_scenarios
+
+    root = Path(__file__).resolve().parents[1]
+    source = load_scenarios([root / "scenarios"])["pointing_mc"]
+    spec = case_spec(source, 5, "full")
+    cached = case_scenario(source, spec)
+    monkeypatch.setattr(units, "_string_to_si", units._string_to_si.__wrapped__)
+    assert case_scenario(source, spec).model_dump() == cached.model_dump()
+    monkeypatch.undo()
+    for _ in range(2):
+        with pytest.raises(units.UnitError, match="not an angle"):
+            units.to_si("3 m", "angle")

@@ -64,6 +64,14 @@ def to_si(value: str | float | int, kind: str) -> float:
         raise UnitError(f"expected {_a(kind)} with units (e.g. '1 {unit}'), got the bare number {value!r}")
     if not isinstance(value, str):
         raise UnitError(f"expected {_a(kind)} quantity string (e.g. '1 {unit}'), got {value!r}")
+    return _string_to_si(value, kind)
+
+
+@lru_cache(maxsize=4096)
+def _string_to_si(value: str, kind: str) -> float:
+    """:func:`to_si` of a quantity string, cached: every case of a sweep validates its scenario
+    again, and all but its drawn values are the same strings each time (errors are not cached)."""
+    unit = SI_UNITS[kind]
     q = _parse(value)
     unitless = q.unitless
     if unitless != (kind == "dimensionless"):
