@@ -1,8 +1,8 @@
 """Speed of the full closed loop: simulated seconds per wall-clock second, one case, one core.
 
 Run: ``python benchmarks/bench_closed_loop.py``. Every truth model on (J2, drag, SRP, Moon;
-gravity-gradient, drag, SRP and residual-dipole torques), 0.1 s RK4 truth step, 1 Hz flight
-software (sensors, TRIAD/QUEST, rates and filter, mode logic, control). The shipped paper
+gravity-gradient, drag, SRP and residual-dipole torques), the scenarios' steps (the defaults:
+RK4 at 0.5 s, 0.1 s while detumbling; 1 Hz flight software) (sensors, TRIAD/QUEST, rates and filter, mode logic, control). The shipped paper
 scenarios are run once to compile (or load numba's cache), then timed best of three; the
 build (catalogue index, noise draws) is timed separately.
 """
