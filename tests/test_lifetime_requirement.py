@@ -137,7 +137,7 @@ def test_gravity_gradient_momentum_per_orbit_matches_the_orbit_average():
 
 def test_an_epoch_variant_is_the_scenario_at_zero_and_carries_the_node_drift_later():
     """Epoch 0 flies the scenario's own initial state; a later epoch keeps every draw but the date
-    (common random numbers) and turns the node by the J2 nodal rate (0.944 deg/day at the paper's
+    and the true anomaly (common random numbers; the phase kept from the node) and turns the node by the J2 nodal rate (0.944 deg/day at the paper's
     orbit, README "Two-year life"; tolerance 1 %: drag and the Sun-Moon tilt change it by less)."""
     from gnbverify.checks.lifetime import MONTH
     from gnbverify.config.sweep import epoch_seconds
@@ -159,7 +159,46 @@ def test_an_epoch_variant_is_the_scenario_at_zero_and_carries_the_node_drift_lat
     nominal, later = case_spec(source, 0, "quick"), case_spec(at6, 0, "quick")
     assert later.drawn.pop("epoch") == epoch_seconds(at6.scenario.epoch) == epoch_seconds(source.scenario.epoch) + epochs[1].t_s
     nominal.drawn.pop("epoch")
+    # the phase is kept from the node (argument of latitude), while the perigee turns (~3 deg/day)
+    u_later = later.drawn.pop("orbit.true_anomaly") + at6.scenario.orbit.arg_perigee
+    u_nominal = nominal.drawn.pop("orbit.true_anomaly") + source.scenario.orbit.arg_perigee
+    assert abs(np.angle(np.exp(1j * (u_later - u_nominal)))) < 1e-9
+    assert abs(np.angle(np.exp(1j * (at6.scenario.orbit.arg_perigee - source.scenario.orbit.arg_perigee)))) > 0.1
     assert later.drawn == nominal.drawn and later.seed == nominal.seed
     node_turn = np.degrees(np.mod(at6.scenario.orbit.raan - at0.scenario.orbit.raan, 2 * np.pi))
     assert node_turn == pytest.approx(0.944 * epochs[1].t_s / DAY % 360.0, rel=1e-2)
     assert at6.scenario.sweep.monte_carlo.cases == {"quick": 1, "full": 8}
+
+
+@pytest.fixture(scope="module")
+def dipole_orbit():
+    """One orbit of the residual dipole alone in the IGRF field (the budget's dominant term)."""
+    a = 7049.78e3
+    period = 2 * np.pi * np.sqrt(a**3 / MU_EARTH)
+    truth = TruthModel("2025-05-13T00:00:00", period + 60.0, GNB, TruthOptions.none(magnetic_torque=True))
+    r0, v0 = elements_to_state(a, 0.0086, np.radians(97.7), np.radians(30.0), 0.0, 0.0)
+    q = np.array([0.2, -0.4, 0.3, 0.8])
+    return truth, r0, v0, q / np.linalg.norm(q), period
+
+
+def test_the_budget_follows_the_desaturation_law_and_the_duty_cycle(dipole_orbit):
+    """No law: nothing removed, the budget fails. The cross-product law: the stored momentum settles
+    at |Delta H| / (f k int (1 - (b.u)^2) dt), so halving the gain or the on-fraction doubles it, and
+    the capacity (a bound on any law) scales with the on-fraction; the paper's law dumps at the
+    limit (no standing momentum beyond one orbit's load)."""
+    truth, r0, v0, q, period = dipole_orbit
+    cross = orbit_momentum_budget(truth, r0, v0, q, period, law="cross_product", gain=1e-3, on_fraction=0.9)
+    assert cross.accumulated_Nms > 1e-5 and cross.holds
+    off = orbit_momentum_budget(truth, r0, v0, q, period, law="off", on_fraction=0.9)
+    assert off.removable_Nms == 0.0 and not off.holds and off.accumulated_Nms == cross.accumulated_Nms
+    half = orbit_momentum_budget(truth, r0, v0, q, period, law="cross_product", gain=0.5e-3, on_fraction=0.9)
+    assert half.equilibrium_Nms == pytest.approx(2 * cross.equilibrium_Nms, rel=1e-9)
+    duty = orbit_momentum_budget(truth, r0, v0, q, period, law="cross_product", gain=1e-3, on_fraction=0.45)
+    assert duty.equilibrium_Nms == pytest.approx(2 * cross.equilibrium_Nms, rel=1e-9)
+    assert duty.removable_Nms == pytest.approx(cross.removable_Nms / 2, rel=1e-9)
+    # the standing momentum is about one orbit's load over the fraction of the orbit spent across the field
+    assert cross.accumulated_Nms / (0.9e-3 * period) < cross.equilibrium_Nms < cross.accumulated_Nms / (0.9e-3 * period * 0.2)
+    paper = orbit_momentum_budget(truth, r0, v0, q, period, law="paper", on_fraction=0.9)
+    assert paper.equilibrium_Nms == 0.0 and paper.peak_wheel_Nms < cross.peak_wheel_Nms
+    # a dipole limited per axis reaches the 1-norm: between the 2-norm bound and sqrt(3) times it
+    assert cross.removable_Nms > 0.0

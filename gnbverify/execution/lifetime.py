@@ -17,7 +17,10 @@ ADCS-LIFE-001) is expanded in :func:`expand` when the plan is made:
    node drift, the decay and the Sun-Moon tilt of the inclination carry over; the node replaces
    ``orbit.ltan`` (the life's node is not the local time's). The epoch dispersion (the season
    over a year) is replaced by the life's date (a zero half-width, which keeps every other draw of
-   the case: common random numbers between epochs); the phase and the other dispersions stay.
+   the case: common random numbers between epochs). The phase is kept as the argument of
+   latitude (the true anomaly, and a uniform phase dispersion's bounds, turned back by the
+   perigee's turn, ~3 deg/day), so case k starts at the same place from the node at every epoch;
+   the other dispersions stay.
    Each epoch runs ``cases_quick`` / ``cases_full`` cases of each scenario (at most its own count).
 4. **The re-verified requirements.** Each requirement named in ``requirements`` gets a variant
    (id ``<requirement>@life:<date>``) over that epoch's variant scenarios, judged by its own
@@ -47,7 +50,7 @@ from ..checks.requirement import Requirement
 from ..config.errors import ConfigError, ErrorCollector, suggest
 from ..config.scenario import Scenario
 from ..config.sweep import epoch_seconds
-from ..config.units import si_text
+from ..config.units import si_text, to_si
 from ..constants import JULIAN_YEAR, MU_EARTH, SECONDS_PER_DAY
 from ..verdicts import ERROR, FAIL, GOAL_NOT_MET, INCOMPLETE, INCONCLUSIVE, NOT_RUN, PASS, Verdict
 from .scenarios import ScenarioSource, value_at
@@ -59,12 +62,14 @@ if TYPE_CHECKING:  # the budget's module compiles kernels: imported where it run
 LABEL = "life"
 """Variant label prefix of a life epoch (``life:2026-02-11``)."""
 
-ORBIT_FIELDS = ("period", "eccentricity", "inclination", "raan", "arg_perigee")
-"""The orbit elements an epoch writes into its scenarios (the true anomaly, the phase, stays)."""
+ORBIT_FIELDS = ("period", "eccentricity", "inclination", "raan", "arg_perigee", "true_anomaly")
+"""The orbit elements an epoch writes into its scenarios (the true anomaly turned back by the
+perigee's turn, so the argument of latitude, the phase from the node, stays)."""
 
-_RANK = {PASS: 0, INCONCLUSIVE: 1, GOAL_NOT_MET: 1, NOT_RUN: 1, FAIL: 2, ERROR: 3, INCOMPLETE: 3}
+_RANK = {PASS: 0, GOAL_NOT_MET: 0, INCONCLUSIVE: 1, NOT_RUN: 1, FAIL: 2, ERROR: 3, INCOMPLETE: 3}
 """How bad a re-verified requirement's verdict at an epoch is for the life: a ``should`` requirement
-that fails (GOAL_NOT_MET) is reported but, like at mission time 0, does not fail the ``shall``."""
+that fails (GOAL_NOT_MET) is reported in the epoch's row but, like at mission time 0, neither fails
+nor downgrades the ``shall`` (and its margin is not the epoch's)."""
 
 
 @dataclass(frozen=True)
@@ -254,16 +259,29 @@ def epoch_source(source: ScenarioSource, run, epoch: Epoch, cases: Mapping[str, 
     elements = epoch_elements(sc, run, epoch.t_s)
     for name, value in elements.items():
         orbit[name] = si_text(value, _KINDS[name]) if _KINDS[name] != "dimensionless" else value
+    # the phase is kept as the argument of latitude (from the node): the perigee turns ~3 deg/day
+    turn = elements["arg_perigee"] - sc.orbit.arg_perigee
+    orbit["true_anomaly"] = si_text(float(np.mod(sc.orbit.true_anomaly - turn, 2.0 * np.pi)), "angle")
     raw["orbit"] = orbit
     mc = (raw.get("sweep") or {}).get("monte_carlo")
     if mc is not None:
-        mc["dispersions"] = [{"path": "epoch", "distribution": "uniform", "half_width": "0 s"}
-                             if d.get("path") == "epoch" else d for d in mc["dispersions"]]
+        mc["dispersions"] = [_at_epoch(d, turn) for d in mc["dispersions"]]
         mc["cases"] = {prof: min(int(n), mc_cases(sc, prof)) for prof, n in cases.items()}
     scenario = validate(Scenario, raw, file=source.file, node=source.node, item_id=sid, base_loc=source.loc)
     overrides = {"epoch": epoch_seconds(scenario.epoch),
                  **{f"orbit.{k}": value_at(scenario, f"orbit.{k}") for k in ORBIT_FIELDS}}
     return ScenarioSource(scenario, raw, source.file, source.loc, source.node, epoch.label, overrides)
+
+
+def _at_epoch(d: Mapping, turn: float) -> Mapping:
+    """A dispersion at a life epoch: the season's spread becomes the epoch's date (zero width); a
+    uniform phase keeps each case's argument of latitude (its bounds turn back by the perigee's turn)."""
+    if d.get("path") == "epoch":
+        return {"path": "epoch", "distribution": "uniform", "half_width": "0 s"}
+    if d.get("path") == "orbit.true_anomaly" and d.get("distribution") == "uniform" and "low" in d:
+        return {**d, "low": si_text(to_si(d["low"], "angle") - turn, "angle"),
+                "high": si_text(to_si(d["high"], "angle") - turn, "angle")}
+    return d
 
 
 def momentum_at(source: ScenarioSource) -> MomentumBudget:
@@ -276,7 +294,9 @@ def momentum_at(source: ScenarioSource) -> MomentumBudget:
     model = build_case(sc, 0)
     truth = TruthModel(sc.epoch, model.orbit_period + 60.0, build_spacecraft(sc), model.truth_model.options)
     r0, v0 = model.state0[0:3], model.state0[3:6]
-    return orbit_momentum_budget(truth, r0, v0, model.fsw.q_desired[0], model.orbit_period)
+    f = sc.flight_software
+    return orbit_momentum_budget(truth, r0, v0, model.fsw.q_desired[0], model.orbit_period, law=f.desaturation,
+                                 gain=f.desaturation_gain, on_fraction=float(model.fsw.dipole_on_fraction))
 
 
 def altitude_at(sc: Scenario, years: float, activity: str, minimum: float) -> AltitudeBudget:
@@ -393,7 +413,7 @@ def judge_life(req: Requirement, design: LifeDesign, verdicts: Mapping[str, Verd
             rank = _RANK.get(v.verdict, 3)
             if rank > worst_rank:
                 worst_rank, worst_v = rank, v.verdict
-            m = _normalised(child, v)
+            m = _normalised(child, v) if child.cfg.level == "shall" else None
             if m is not None and (margin is None or m < margin):
                 margin, binding = m, cid
         budget = design.momentum[e.label]
