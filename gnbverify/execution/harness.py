@@ -401,8 +401,13 @@ def companion_text(req: Requirement, outcomes: Sequence[CaseOutcome]) -> str:
                 values.setdefault(label, []).append(x)
     parts = []
     for label, xs in values.items():
-        worst = xs[req.check.worst(np.array(xs))]
-        parts.append(f"{label}: {_fmt(req.to_unit(worst))} {req.unit}".rstrip())
+        x = np.array(xs, dtype=float)
+        finite = x[np.isfinite(x)]
+        text = "no sample in any case" if finite.size == 0 else \
+            f"{_fmt(req.to_unit(float(finite[req.check.worst(finite)])))} {req.unit}".rstrip()
+        if 0 < finite.size < x.size:  # a case without a sample has no value (inf), not a worst one
+            text += f" ({x.size - finite.size} of {x.size} cases without a sample)"
+        parts.append(f"{label}: {text}")
     return "; ".join(parts)
 
 
