@@ -133,7 +133,7 @@ requirements:
       and determination requirements (ADCS-OBS-001/-002, ADCS-PNT-001/-002, ADCS-AD-001/-002) are
       re-verified at epochs along the life, each started from the long-term propagated orbit (mean
       elements: J2, drag at nominal activity, Sun, Moon; the paper's orbit is not exactly
-      Sun-synchronous, so its node drifts ~1 h of local time a year and the beta angle and
+      Sun-synchronous, so its node drifts 0.75-1 h of local time a year and the beta angle and
       eclipses with it) and that date's Sun, Moon and field. Epochs: every 3 months in the quick
       profile, monthly in the full one, plus the days of extreme beta angle and longest eclipse.
       Each epoch runs 1 case per scenario (quick) or 8 (full, the scenarios' quick count: 852 per
