@@ -205,6 +205,16 @@ def test_duplicate_scenario_id_names_both_files_and_lines(tmp_path, capsys):
     assert re.search(r"t\.yaml:2: s1: field 'id': duplicate scenario id \(first defined in .*s\.yaml:1\)", err), err
 
 
+def test_duplicate_requirement_id_and_a_non_mapping_entry_are_named_at_their_lines(tmp_path, capsys):
+    argv = setup(tmp_path, requirement=REQUIREMENT + "  - just text\n" + REQUIREMENT.split("\n", 1)[1])
+    assert main(argv) == 2
+    errs = _errors(capsys)
+    assert any(re.search(r"r\.yaml:11: a requirement must be a mapping", e) for e in errs), errs
+    assert any(re.search(r"r\.yaml:12: T-PNT-001: field 'id': duplicate requirement id \(first defined in .*r\.yaml:2\)",
+                         e) for e in errs), errs
+    assert not (tmp_path / "out").exists()
+
+
 def test_config_error_keeps_its_single_error_form():
     from gnbverify.config.errors import ConfigError
 

@@ -43,7 +43,7 @@ from typing import Literal
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
-from ..config.errors import ConfigError, ErrorCollector, LineIndex, line_of, load_yaml, suggest, validate
+from ..config.errors import ConfigError, ErrorCollector, LineIndex, line_of, load_yaml, suggest, unique_entries, validate
 from ..config.sweep import FieldSpec, resolve_path
 from ..config.units import UnitError, to_si
 from .requirement import Requirement, is_register, requirement_files
@@ -389,23 +389,9 @@ def load_register(paths: Iterable[str | Path], requirements: Sequence[Requiremen
         if not isinstance(items, list) or not items:
             errors.add(ConfigError("'assumptions:' must hold a non-empty list", file=file, line=line_of(node, ("assumptions",))))
             continue
-        for k, item in enumerate(items):
-            loc = ("assumptions", k)
-            if not isinstance(item, dict):
-                errors.add(ConfigError("an assumption must be a mapping", file=file, line=line_of(node, loc)))
-                continue
-            try:
-                a = _entry(item, file, node, loc, by_id)
-            except ConfigError as exc:
-                errors.add(exc)
-                continue
-            if a.id in seen:
-                first_file, first_line = seen[a.id]
-                errors.add(ConfigError(f"duplicate assumption id (first defined in {first_file}:{first_line})",
-                                       file=file, line=line_of(node, loc + ("id",)), item_id=a.id, field="id"))
-                continue
-            seen[a.id] = (file, line_of(node, loc + ("id",)))
-            out.append(a)
+        out += [a for a, _ in unique_entries(items, "assumptions", "assumption",
+                                             lambda item, loc: _entry(item, file, node, loc, by_id),
+                                             file=file, node=node, seen=seen, errors=errors)]
     errors.raise_if_any()
     return out
 

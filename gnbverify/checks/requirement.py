@@ -40,7 +40,7 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from ..config.errors import ConfigError, ErrorCollector, line_of, load_yaml, suggest, validate
+from ..config.errors import ConfigError, ErrorCollector, line_of, load_yaml, suggest, unique_entries, validate
 from ..config.units import UREG, UnitError, to_si
 from .registry import CHECKS, CheckKind, CheckParams
 
@@ -330,22 +330,9 @@ def load_requirements(paths: Iterable[str | Path], scenarios: Mapping[str, objec
             errors.add(ConfigError(f"expected a mapping with one key 'requirements:' holding a list{hint}", file=file,
                                    line=line_of(node, keys[:1])))
             continue
-        for k, item in enumerate(data["requirements"]):
-            loc = ("requirements", k)
-            if not isinstance(item, dict):
-                errors.add(ConfigError("a requirement must be a mapping", file=file, line=line_of(node, loc)))
-                continue
-            try:
-                req = _requirement(item, file, node, loc, scenarios)
-            except ConfigError as exc:
-                errors.add(exc)
-                continue
-            if req.id in seen:
-                first_file, first_line = seen[req.id]
-                errors.add(ConfigError(f"duplicate requirement id (first defined in {first_file}:{first_line})",
-                                       file=file, line=line_of(node, loc + ("id",)), item_id=req.id, field="id"))
-                continue
-            seen[req.id] = (file, line_of(node, loc + ("id",)))
+        for req, loc in unique_entries(data["requirements"], "requirements", "requirement",
+                                       lambda item, loc: _requirement(item, file, node, loc, scenarios),
+                                       file=file, node=node, seen=seen, errors=errors):
             out.append(req)
             nodes[req.id] = (node, loc)
     for req in out:

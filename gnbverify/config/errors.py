@@ -233,6 +233,33 @@ def line_of(node: LineIndex | None, loc: Sequence[object]) -> int | None:
     return node.line(loc) if node is not None else None
 
 
+def unique_entries(items: Sequence[object], key: str, kind: str, build, *, file: Path, node: LineIndex | None,
+                   seen: dict, errors: ErrorCollector) -> list[tuple[object, tuple]]:
+    """The entries of the list under ``key`` of one file, each built by ``build(item, loc)`` (an
+    object with an ``id``), with their locations: a non-mapping, a ``ConfigError`` of ``build``
+    or an id already in ``seen`` (id -> (file, line), shared between the files) goes to ``errors``."""
+    out = []
+    for k, item in enumerate(items):
+        loc = (key, k)
+        if not isinstance(item, dict):
+            errors.add(ConfigError(f"{'an' if kind[0] in 'aeiou' else 'a'} {kind} must be a mapping", file=file,
+                                   line=line_of(node, loc)))
+            continue
+        try:
+            obj = build(item, loc)
+        except ConfigError as exc:
+            errors.add(exc)
+            continue
+        if obj.id in seen:
+            first_file, first_line = seen[obj.id]
+            errors.add(ConfigError(f"duplicate {kind} id (first defined in {first_file}:{first_line})",
+                                   file=file, line=line_of(node, loc + ("id",)), item_id=obj.id, field="id"))
+            continue
+        seen[obj.id] = (file, line_of(node, loc + ("id",)))
+        out.append((obj, loc))
+    return out
+
+
 def _model_at(model: type[BaseModel], loc: Sequence[object]) -> type[BaseModel] | None:
     """The pydantic model class that owns the field at ``loc`` (for "did you mean" suggestions)."""
     current: object = model

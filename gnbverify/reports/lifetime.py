@@ -5,7 +5,6 @@ not imported here: execution imports reports)."""
 
 from __future__ import annotations
 
-import math
 
 import jinja2
 import numpy as np
@@ -15,6 +14,7 @@ from matplotlib.figure import Figure
 
 from ..checks.lifetime import MONTH
 from .plots import png
+from .text import number_text as _num
 
 VERDICT_COLOURS = {"PASS": "tab:green", "INCONCLUSIVE": "tab:olive", "FAIL": "tab:red", "ERROR": "tab:purple"}
 
@@ -47,14 +47,6 @@ case; negative: it fails).</p>
 </table>
 {% endfor %}
 """
-
-
-def _num(x: float | None, digits: int = 4) -> str:
-    if x is None or (isinstance(x, float) and math.isnan(x)):
-        return ""
-    if isinstance(x, float) and math.isinf(x):
-        return "inf" if x > 0 else "-inf"
-    return f"{x:.{digits}g}"
 
 
 def plot(result) -> str:

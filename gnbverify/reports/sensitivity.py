@@ -4,11 +4,12 @@ the ``sensitivity`` part of ``results.json`` (from :class:`gnbverify.execution.s
 from __future__ import annotations
 
 import itertools
-import math
 
 import jinja2
 import pandas as pd
 from markupsafe import Markup
+
+from .text import number_text as _num
 
 SECTION_HTML = """
 <h2 id="assumptions">Assumptions and sensitivity</h2>
@@ -75,14 +76,6 @@ td.outcome.error, td.outcome.incomplete { background: #d7b7f5; }
 tr.flip td { border-top: 2px solid #c60; border-bottom: 2px solid #c60; }
 p.rule { border-left: 4px solid #999; padding-left: 0.6em; }
 </style>"""
-
-
-def _num(x: float | None) -> str:
-    if x is None or (isinstance(x, float) and math.isnan(x)):
-        return ""
-    if isinstance(x, float) and math.isinf(x):
-        return "inf" if x > 0 else "-inf"
-    return f"{x:.4g}"
 
 
 def _with_unit(x: float | None, unit: str) -> str:

@@ -6,6 +6,7 @@ such as :func:`name` or :class:`~pkg.Name` its name, and line breaks single spac
 
 from __future__ import annotations
 
+import math
 import re
 
 from markupsafe import Markup, escape
@@ -35,3 +36,13 @@ def doc_html(text: str) -> Markup:
     parts = _LITERAL.split(_roles(" ".join(text.split())))
     return Markup("".join(f"<code>{escape(p)}</code>" if k % 2 else _EMPHASIS.sub(r"<em>\1</em>", str(escape(p)))
                           for k, p in enumerate(parts)))
+
+
+def number_text(x: float | None, digits: int = 4) -> str:
+    """A number for a table cell: ``digits`` significant digits, ``inf`` / ``-inf``, empty for
+    None or NaN."""
+    if x is None or (isinstance(x, float) and math.isnan(x)):
+        return ""
+    if isinstance(x, float) and math.isinf(x):
+        return "inf" if x > 0 else "-inf"
+    return f"{x:.{digits}g}"

@@ -28,21 +28,13 @@ from .groups import group_label, group_rows, grids_of
 from .parameters import Parameter, case_parameters, group_parameter
 from .plots import case_strip, driver_scatter, worst_series
 from .template import TRACEABILITY_HTML
-from .text import doc_html
+from .text import doc_html, number_text as _num
 
 LEVELS = ("median", "p90", "p99_73")
 """The traceability table's metric levels beside the worst (:func:`gnbverify.execution.harness.metric_levels`)."""
 
 def _css(verdict: str) -> str:
     return verdict.replace(" ", "-")
-
-
-def _num(x: float | None) -> str:
-    if x is None or (isinstance(x, float) and math.isnan(x)):
-        return ""
-    if isinstance(x, float) and math.isinf(x):
-        return "inf" if x > 0 else "-inf"
-    return f"{x:.4g}"
 
 
 def _sort_value(x: float | None) -> str:
