@@ -253,6 +253,7 @@ IMPOSSIBLE = [
     ("reflectivities above 1", "spacecraft: {specular_reflectivity: 0.7, diffuse_reflectivity: 0.5}\n",
      "spacecraft", "sum to at most 1"),
     ("too many cases", None, "sweep.monte_carlo.cases", "above the maximum of 100,000"),
+    ("an epoch spread beyond any date", None, "sweep.monte_carlo.dispersions.0", "half_width is at most 100 years"),
 ]
 
 
@@ -262,6 +263,9 @@ def test_physically_impossible_inputs_are_refused(tmp_path, capsys, what, edit, 
         scen = SCENARIO.replace("duration: 20 min", "duration: inf min")
     elif what == "too many cases":
         scen = SCENARIO.replace("{quick: 2, full: 3}", "{quick: 2, full: 100001}")
+    elif what == "an epoch spread beyond any date":  # found by the fuzz test: it overflowed the date
+        scen = SCENARIO.replace("      - {path: initial.rate,", "      - {path: epoch, distribution: uniform, half_width: 1e300 day}\n"
+                                "      - {path: initial.rate,")
     else:
         scen = SCENARIO.replace("targets:\n", edit + "targets:\n")
     assert main(setup(tmp_path, scenario=scen)) == 2

@@ -81,6 +81,9 @@ J2000_UTC = dt.datetime(2000, 1, 1, 12, 0, 0)
 EPOCH_KIND = "epoch"
 """The :attr:`FieldSpec.kind` of the scenario's ``epoch`` (a date, not a quantity)."""
 
+MAX_EPOCH_HALF_WIDTH = 100 * 31_557_600.0
+"""Largest ``half_width`` of an epoch dispersion [s]: 100 Julian years."""
+
 
 def epoch_seconds(epoch: dt.datetime) -> float:
     """A naive UTC datetime as seconds since :data:`J2000_UTC`."""
@@ -379,6 +382,9 @@ class Dispersion(_Model):
                 raise ValueError("uniform needs low <= high")
             if self.half_width is not None and self.half_width < 0:
                 raise ValueError("uniform needs a non-negative half_width")
+            if spec.kind == EPOCH_KIND and self.half_width is not None and self.half_width > MAX_EPOCH_HALF_WIDTH:
+                raise ValueError(f"the epoch's half_width is at most {MAX_EPOCH_HALF_WIDTH / 31_557_600:.0f} years "
+                                 f"(a season is half a year; the ephemerides and the field model span decades)")
         if d == "uniform_on_sphere":
             if spec.shape != (3,):
                 raise ValueError(f"uniform_on_sphere needs a 3-vector field; '{self.path}' is not one")
