@@ -281,6 +281,49 @@ def test_within_an_orbit_the_search_serves_the_most_targets(intervals):
     assert len(plan.orbits[0].served) == _best_count(masks, need=5, acq=2, period_samples=60)
 
 
+def _synthetic_masks(n, **runs):
+    masks = np.zeros((len(runs), n), bool)
+    for k, spans in enumerate(runs.values()):
+        for a, b in spans:
+            masks[k, a : b + 1] = True
+    return masks
+
+
+def _counted_per_orbit(plan, masks, late: float = 0.0) -> list[int]:
+    """What ADCS-OBS-002's rule counts for a plan on synthetic observability: each slot's target is
+    imaged where it is observable from the slot's arrival (``late`` seconds later: a loop that settles
+    late) to the next switch; a target is served in an orbit when it has a window of ``min_window``
+    starting there (the checks' own per-orbit windows, :func:`metrics.longest_window_per_orbit`)."""
+    from gnbverify.checks import metrics
+
+    o = plan.options
+    t = np.arange(masks.shape[1]) * o.sample_step
+    switches = np.array([x.switch for x in plan.slots])
+    active = np.searchsorted(switches, t, side="right") - 1
+    k = np.array([plan.slots[i].target for i in active])
+    arrived = t >= np.array([plan.slots[i].arrival for i in active]) + late
+    ok = masks[k, np.arange(t.size)] & arrived
+    served = sum(metrics.longest_window_per_orbit(t, ok & (k == j), plan.period, o.orbits_from) >= o.min_window
+                 for j in range(len(masks)))
+    return [int(x) for x in served]
+
+
+def test_a_run_that_straddles_the_orbit_start_is_served_by_delaying_the_switch():
+    """Target B (T1) is observable from 50 s, before orbit 1 starts at 60 s, to 75 s; A (T0) from 70 s.
+    Imaging B first in orbit 1 needs the switch to B delayed until 60 s (zero-time slews here), so
+    that its imaging starts in orbit 1 and not in orbit 0 (where B was already served from its first
+    run); A's window of orbit 0 runs on meanwhile. After A's window B's run is too short. So only a
+    planner that delays the switch serves both in orbit 1, and the checks' own count on the imaging
+    the plan gives agrees with the plan."""
+    masks = _synthetic_masks(150, A=[(10, 40), (70, 110)], B=[(0, 8), (50, 75)])
+    options = sch.PlannerOptions(min_window=5.0, margin=0.0, acquisition=2.0, settle=0.0, sample_step=1.0)
+    plan = _Synthetic(masks, options, period=60.0).run()
+    assert [sorted(o.served) for o in plan.orbits[:2]] == [["T0", "T1"], ["T0", "T1"]]
+    (b,) = [x for x in plan.slots if x.name == "T1" and x.orbit == 1]
+    assert b.switch >= 60.0  # the slew (zero here) ends at or after T_1: imaging cannot begin in orbit 0
+    assert _counted_per_orbit(plan, masks) == [2, 2]
+
+
 def test_a_planned_scenario_runs_end_to_end_through_simulate_and_adcs_obs_002():
     """multi_target_mc's base case (the paper's geometry) with the planner: one flight-software slot
     per planned slot (a target in several), the log names each slot's target, the schedule carries

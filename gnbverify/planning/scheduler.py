@@ -30,17 +30,21 @@ Model (times from the scenario's epoch, SI):
   ``paper_repoint_tania_australis`` and the former fixed ``multi_target_mc``), 118-252 s when it is
   blinded there (TRIAD's coarse gains), which the allowance covers.
 * **Attribution.** A window counts for orbit ``o`` only if the camera cannot have begun imaging the
-  target before ``T_o`` (its observable run, or the end of the slew, starts at or after ``T_o``) and
-  the imaging begins before ``T_{o+1}`` (to the sample resolution; a window moved later by the
+  target before ``T_o``: its observable run starts at or after ``T_o``, or the switch waits until the
+  slew at the rate limit ends at ``T_o`` (the previous window runs on meanwhile). The first slot
+  (it switches at ``t = 0``) and a slot after one on the same target (its imaging would run on from
+  the previous window) cannot wait: their run must start, or their slew end, at or after ``T_o``.
+  And the imaging begins before ``T_{o+1}`` (to the sample resolution; a window moved later by the
   balancing below keeps its start at least ``margin`` before ``T_{o+1}``, because the loop may
-  settle late: one that began 13 s after its orbit's end in the closed loop was lost to the next); a target in two consecutive slots needs a sample between its
-  windows at which it is not observable (else the checks see one window, counted once).
+  settle late: one that began 13 s after its orbit's end in the closed loop was lost to the next).
+  A target in two consecutive slots needs a sample between its windows at which it is not
+  observable (else the checks see one window, counted once).
 * **Switch** to the next slot: as late as still arrives on time, so the previous target is imaged
-  to the end of its observable run if that comes first. **Holds** (``sun_earth_avoiding`` only, the
-  one law whose roll depends on the interval): a wait on a target outside a window (after a window,
-  until the next switch; before the first window, if it counts for the first orbit) is held with the
-  roll the law gives for the star tracker alone over the wait, when that keeps it available for
-  longer than the roll takes. Without holds the switch is the one that leaves the tracker blind the
+  to the end of its observable run if that comes first (never before the attribution allows).
+  **Holds** (``sun_earth_avoiding`` only, the one law whose roll depends on the interval): a wait on
+  a target outside a window (after a window, until the next switch; before the first window, if it
+  counts for the first orbit) is held with the roll the law gives for the star tracker alone over
+  the wait, when that keeps it available for longer than the roll takes. Without holds the switch is the one that leaves the tracker blind the
   least over the wait (at the old attitude before it, at the new one after the slew).
 
 **Algorithm.** Orbit by orbit, from where the previous orbit's last window ended: every order of
@@ -50,7 +54,7 @@ choice of the candidate whose window ends first) is placed slot after slot, each
 does not fit being skipped. The order serving the most candidates wins, then the one finishing
 first (the most room for the next orbit), then the first in list order. For a given order the
 earliest placement is optimal (a later window only delays the next), so within an orbit, from the
-previous orbit's end, the number of distinct targets served is the largest possible. Then the
+previous orbit's end, the number of distinct targets served is the largest the rules above allow. Then the
 second objective, imaging time: where a window is cut by the next switch while its target stays
 observable, the next window moves later as far as that lengthens the shorter of the two (room on
 both sides for a late settling); the switches are set, and every window runs on to the end of its
@@ -308,24 +312,45 @@ class _Planner:
             self._cache[key] = _Orbital(q, obs, np.concatenate([[0], np.cumsum(~ok)]), runs, clear_from)
         return self._cache[key]
 
+    def earliest_switch(self, o: int, slew: float, run_start: int) -> int:
+        """The earliest switch sample to a slot whose window counts for orbit ``o`` and lies in the
+        observable run starting at sample ``run_start``: where that run starts before ``T_o``, the slew
+        at the rate limit must end at or after ``T_o`` (attribution, module docstring); 0 otherwise
+        (``n`` if no sample is late enough)."""
+        t0 = self.orbit_start(o)
+        if self.t[run_start] >= t0 - _EPS:
+            return 0
+        return self.index_ceil(t0 - slew / self.p.max_slew_rate)
+
     def place(self, k: int, o: int, t_free: float, prev: _Candidate | None) -> _Candidate | None:
         """The earliest window of target ``k`` counted for orbit ``o``, the switch at ``t_free`` or
-        later, after ``prev`` (module docstring), or None."""
+        later, after ``prev`` (module docstring), or None. Where the observable run starts before
+        ``T_o`` the switch waits until the slew ends at ``T_o`` (:meth:`earliest_switch`), except for
+        the first slot (its switch is at ``t = 0``) and after a slot on the same target (the imaging
+        would run on from the previous window: one window, for the previous orbit)."""
         a = self.orbital(k, o)
         slew = np.pi if prev is None else float(quat_angle_between(self.orbital(prev.target, prev.orbit).q, a.q))
         t0, t1 = self.orbit_start(o), self.orbit_start(o + 1)
+        latest_begin = t1 - _EPS
         for (r0, r1), c0 in zip(a.runs, a.clear_from):
-            if prev is not None and prev.target == k and r0 <= prev.end:
-                continue  # no break in the imaging of this target since the previous window
-            if max(self.t[r0], t_free + slew / self.p.max_slew_rate) < t0 - _EPS:
-                continue  # the camera could image it before the orbit starts: one window, for the last orbit
-            if self.t[r0] >= t1 - _EPS:
+            if self.t[r0] >= latest_begin:
                 return None
-            arrival = self.index_ceil(max(t_free + self.slew_time(slew), self.t[c0]))
+            t_switch = t_free
+            if prev is None or prev.target == k:
+                if prev is not None and r0 <= prev.end:
+                    continue  # no break in the imaging of this target since the previous window
+                if max(self.t[r0], t_free + slew / self.p.max_slew_rate) < t0 - _EPS:
+                    continue  # the camera could image it before the orbit starts: one window, for the last orbit
+            else:
+                j = self.earliest_switch(o, slew, int(r0))
+                if j >= self.t.size:
+                    return None
+                t_switch = max(t_free, float(self.t[j]))
+            arrival = self.index_ceil(max(t_switch + self.slew_time(slew), self.t[c0]))
             if arrival >= self.t.size:
                 return None
             start = max(int(r0), self.index_ceil(self.t[arrival] + self.o.acquisition))
-            if start + self.need <= r1 and max(self.t[r0], self.t[arrival]) < t1 - _EPS:
+            if start + self.need <= r1 and max(self.t[r0], self.t[arrival]) < latest_begin:
                 return _Candidate(k, o, slew, arrival, start, start + self.need, int(r0), int(r1))
         return None
 
@@ -356,13 +381,15 @@ class _Planner:
         t0, t1 = self.orbit_start(o), self.orbit_start(o + 1)
         longest = 0.0
         for (r0, r1), c0 in zip(a.runs, a.clear_from):
-            if t0 - _EPS <= self.t[r0] < t1 - _EPS:
-                start = max(int(r0), self.index_ceil(self.t[c0] + self.o.acquisition))
+            if self.t[r0] < t1 - _EPS and self.t[r1] >= t0 - _EPS:
+                on_target = self.t[c0] if self.t[r0] >= t0 - _EPS else max(self.t[c0], t0)  # attribution
+                start = max(int(r0), self.index_ceil(on_target + self.o.acquisition))
                 if start + self.need <= r1:
                     return "observable, but no room for its slew, settling and acquisition after the other slots"
                 longest = max(longest, (r1 - start) * self.h)
-        return (f"no window of min_window + margin ({self.need * self.h / 60:g} min) in a run starting in this "
-                f"orbit after the acquisition allowance with the star tracker available (longest {longest / 60:.1f} min)")
+        return (f"no window of min_window + margin ({self.need * self.h / 60:g} min) in an observable run of this "
+                f"orbit (from its start on) after the acquisition allowance with the star tracker available "
+                f"(longest {longest / 60:.1f} min)")
 
     def run(self) -> Plan:
         chosen: list[_Candidate] = []
@@ -435,18 +462,20 @@ class _Planner:
         return self.p.roll_law == "sun_earth_avoiding"
 
     def switch_index(self, a: _Candidate, b: _Candidate) -> int:
-        """When to switch from ``a``'s slot to ``b``'s, between the end of ``a``'s planned window and
-        the latest switch that still arrives on ``b`` in time. With holds (:meth:`hold`): the latest,
-        so that the spacecraft arrives where ``b``'s observability begins and the wait is held.
+        """When to switch from ``a``'s slot to ``b``'s, between the end of ``a``'s planned window (or
+        :meth:`earliest_switch`, if later) and the latest switch that still arrives on ``b`` in time.
+        With holds (:meth:`hold`): the latest, so that the spacecraft arrives where ``b``'s
+        observability begins and the wait is held.
         Otherwise the sample that leaves the tracker blind the least (at ``a``'s attitude before the
         switch, at ``b``'s after the slew; the slew costs the same whenever it is made), ties to the
         later (longer imaging of ``a``)."""
         if a.target == b.target:
             return a.end  # the break in imaging found by place() lies after this
-        hi = max(a.end, self.index_floor(self.t[b.arrival] - self.slew_time(b.slew)))
+        lo = max(a.end, self.earliest_switch(b.orbit, b.slew, b.run_start))
+        hi = max(lo, self.index_floor(self.t[b.arrival] - self.slew_time(b.slew)))
         if self.holds:
             return hi
-        j = np.arange(a.end, hi + 1)
+        j = np.arange(lo, hi + 1)
         blind_a = self.orbital(a.target, a.orbit).blind
         blind_b = self.orbital(b.target, b.orbit).blind
         arrive = np.minimum(np.ceil((self.t[j] + self.slew_time(b.slew)) / self.h - 1e-9).astype(int), b.start)
@@ -509,10 +538,8 @@ class _Planner:
                 if held is not None:  # the slew to the next slot now starts from the hold's attitude
                     slew_next = float(quat_angle_between(held[0], self.orbital(nxt.target, nxt.orbit).q))
                     late = self.index_floor(self.t[nxt.arrival] - self.slew_time(slew_next))
-                    earliest = self.index_ceil(self.t[end] + self.slew_time(held[1]))
-                    if self.t[nxt.run_start] < self.orbit_start(nxt.orbit) - _EPS:  # attribution (as in place())
-                        earliest = max(earliest, self.index_ceil(self.orbit_start(nxt.orbit)
-                                                                 - slew_next / self.p.max_slew_rate))
+                    earliest = max(self.index_ceil(self.t[end] + self.slew_time(held[1])),
+                                   self.earliest_switch(nxt.orbit, slew_next, nxt.run_start))  # attribution
                     if late >= earliest:
                         sw = late
                     else:
