@@ -324,6 +324,21 @@ def test_a_run_that_straddles_the_orbit_start_is_served_by_delaying_the_switch()
     assert _counted_per_orbit(plan, masks) == [2, 2]
 
 
+def test_a_window_planned_at_the_orbit_end_keeps_a_margin_for_a_late_settling():
+    """A (T0) is observable from 57 s, 3 s before orbit 1 starts; B (T1) at the start. A window of A
+    beginning at 57 s would be counted for orbit 0 only if the loop settles on time: 4 s late (less
+    than the 5 s margin) it begins in orbit 1. The planner counts A for orbit 1 (its switch waits
+    for T_1), and the checks' count agrees with the plan with the loop on time and late alike."""
+    masks = _synthetic_masks(150, A=[(57, 100)], B=[(0, 30)])
+    options = sch.PlannerOptions(min_window=5.0, margin=5.0, acquisition=2.0, settle=0.0, sample_step=1.0)
+    plan = _Synthetic(masks, options, period=60.0).run()
+    assert [o.served for o in plan.orbits[:2]] == [("T1",), ("T0",)]
+    for x in (x for x in plan.slots if not np.isnan(x.imaging_start)):
+        begin = np.flatnonzero(masks[x.target] & (np.arange(150) >= x.arrival))[0]  # sample_step 1 s
+        assert begin < (x.orbit + 1) * plan.period - options.margin
+    assert _counted_per_orbit(plan, masks) == _counted_per_orbit(plan, masks, late=4.0) == [1, 1]
+
+
 def test_a_planned_scenario_runs_end_to_end_through_simulate_and_adcs_obs_002():
     """multi_target_mc's base case (the paper's geometry) with the planner: one flight-software slot
     per planned slot (a target in several), the log names each slot's target, the schedule carries

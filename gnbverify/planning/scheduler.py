@@ -34,9 +34,9 @@ Model (times from the scenario's epoch, SI):
   slew at the rate limit ends at ``T_o`` (the previous window runs on meanwhile). The first slot
   (it switches at ``t = 0``) and a slot after one on the same target (its imaging would run on from
   the previous window) cannot wait: their run must start, or their slew end, at or after ``T_o``.
-  And the imaging begins before ``T_{o+1}`` (to the sample resolution; a window moved later by the
-  balancing below keeps its start at least ``margin`` before ``T_{o+1}``, because the loop may
-  settle late: one that began 13 s after its orbit's end in the closed loop was lost to the next).
+  And the imaging (from the arrival, where the target is observable) begins at least ``margin``
+  before ``T_{o+1}``, also for a window the balancing below moves later, because the loop may
+  settle late: one that began 13 s after its orbit's end in the closed loop was lost to the next.
   A target in two consecutive slots needs a sample between its windows at which it is not
   observable (else the checks see one window, counted once).
 * **Switch** to the next slot: as late as still arrives on time, so the previous target is imaged
@@ -331,7 +331,7 @@ class _Planner:
         a = self.orbital(k, o)
         slew = np.pi if prev is None else float(quat_angle_between(self.orbital(prev.target, prev.orbit).q, a.q))
         t0, t1 = self.orbit_start(o), self.orbit_start(o + 1)
-        latest_begin = t1 - _EPS
+        latest_begin = t1 - self.o.margin - _EPS  # a late settling must not move the window into the next orbit
         for (r0, r1), c0 in zip(a.runs, a.clear_from):
             if self.t[r0] >= latest_begin:
                 return None
@@ -381,7 +381,7 @@ class _Planner:
         t0, t1 = self.orbit_start(o), self.orbit_start(o + 1)
         longest = 0.0
         for (r0, r1), c0 in zip(a.runs, a.clear_from):
-            if self.t[r0] < t1 - _EPS and self.t[r1] >= t0 - _EPS:
+            if self.t[r0] < t1 - self.o.margin - _EPS and self.t[r1] >= t0 - _EPS:
                 on_target = self.t[c0] if self.t[r0] >= t0 - _EPS else max(self.t[c0], t0)  # attribution
                 start = max(int(r0), self.index_ceil(on_target + self.o.acquisition))
                 if start + self.need <= r1:
@@ -428,8 +428,8 @@ class _Planner:
         its target stays observable, move the next window (its arrival, start and end) later, as far
         as the largest of the two shortest window lengths, within the next window's run and the time
         the slot after it needs, its imaging beginning at least ``margin`` before its orbit ends
-        (ties to no move). The count per orbit is unchanged;
-        what it buys is room for a late settling on both sides."""
+        (ties to no move). The count per orbit is unchanged; what it buys is room for a late settling
+        on both sides."""
         out = list(chosen)
         for i in range(len(out) - 1):
             a, b = out[i], out[i + 1]
@@ -448,7 +448,7 @@ class _Planner:
                 continue
             d = np.arange(hi + 1)
             begins = np.maximum(self.t[b.run_start], self.t[b.arrival + d])
-            d = d[begins < max(self.orbit_start(b.orbit + 1) - self.o.margin, begins[0] + _EPS)]
+            d = d[begins < self.orbit_start(b.orbit + 1) - self.o.margin - _EPS]  # holds at d = 0 (place())
             switch = np.floor((self.t[b.arrival + d] - self.slew_time(b.slew)) / self.h + 1e-9).astype(int)
             shortest = np.minimum(np.minimum(a.run_end, switch) - a.start, b_limit - (b.start + d))
             best = int(d[np.argmax(shortest)])
