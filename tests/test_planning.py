@@ -239,9 +239,10 @@ class _Synthetic(sch._Planner):
         return np.array([0.0, 0.0, 0.0, 1.0])
 
 
-def _best_count(masks, need, acq, period_samples) -> int:
+def _best_count(masks, need, acq, period_samples, margin=0) -> int:
     """Brute force: the most targets with windows in orbit 0 over every order and every choice of
-    start samples (not only the earliest), with the planner's rules on a zero-time slew."""
+    start samples (not only the earliest), with the planner's rules on a zero-time slew (imaging
+    begins at least ``margin`` samples before the orbit's end)."""
     best = 0
 
     def extend(done, free):
@@ -251,7 +252,7 @@ def _best_count(masks, need, acq, period_samples) -> int:
             if k in done:
                 continue
             for r0, r1 in _runs(masks[k]):
-                if max(r0, free) >= period_samples:  # imaging would begin in the next orbit
+                if max(r0, free) >= period_samples - margin:  # imaging would begin (too) near the next orbit
                     continue
                 for j in range(max(r0, free) + acq, r1 - need + 1):
                     extend(done | {k}, j + need)
@@ -262,23 +263,23 @@ def _best_count(masks, need, acq, period_samples) -> int:
 
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(st.lists(st.lists(st.tuples(st.integers(0, 40), st.integers(1, 30)), min_size=1, max_size=2),
-                min_size=2, max_size=3))
-def test_within_an_orbit_the_search_serves_the_most_targets(intervals):
+                min_size=2, max_size=3), st.integers(0, 3))
+def test_within_an_orbit_the_search_serves_the_most_targets(intervals, margin):
     """On synthetic observability (runs of samples per target, zero-time slews) the number of targets
     the planner serves in the first orbit equals a brute force over every order and every start,
-    earliest or not: placing each window as early as possible and trying every order is optimal.
-    (A greedy earliest-finishing choice is not: target A observable 0-100, B 5-25 with 15-long
-    windows needs B first.)"""
+    earliest or not (a margin of 0-3 samples): placing each window as early as possible and trying
+    every order is optimal. (A greedy earliest-finishing choice is not: target A observable 0-100,
+    B 5-25 with 15-long windows needs B first.)"""
     n = 80
     masks = np.zeros((len(intervals), n), bool)
     for k, runs in enumerate(intervals):
         for a, length in runs:
             masks[k, a : a + length] = True
-    options = sch.PlannerOptions(min_window=5.0, margin=0.0, acquisition=2.0, settle=0.0, sample_step=1.0)
+    options = sch.PlannerOptions(min_window=5.0, margin=float(margin), acquisition=2.0, settle=0.0, sample_step=1.0)
     planner = _Synthetic(masks, options, period=60.0)
     plan = planner.run()
     assert plan.orbits[0].complete
-    assert len(plan.orbits[0].served) == _best_count(masks, need=5, acq=2, period_samples=60)
+    assert len(plan.orbits[0].served) == _best_count(masks, need=5 + margin, acq=2, period_samples=60, margin=margin)
 
 
 def _synthetic_masks(n, **runs):
