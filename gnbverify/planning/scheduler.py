@@ -44,8 +44,9 @@ Model (times from the scenario's epoch, SI):
   **Holds** (``sun_earth_avoiding`` only, the one law whose roll depends on the interval): a wait on
   a target outside a window (after a window, until the next switch; before the first window, if it
   counts for the first orbit) is held with the roll the law gives for the star tracker alone over
-  the wait, when that keeps it available for longer than the roll takes. Without holds the switch is the one that leaves the tracker blind the
-  least over the wait (at the old attitude before it, at the new one after the slew).
+  the wait, when that keeps it available for longer than the roll takes. Without holds the switch
+  is the one that leaves the tracker blind the least over the wait (at the old attitude before it,
+  at the new one after the slew).
 
 **Algorithm.** Orbit by orbit, from where the previous orbit's last window ended: every order of
 the candidates (all permutations for up to :data:`MAX_EXHAUSTIVE` candidates; beyond that the greedy
@@ -54,21 +55,23 @@ choice of the candidate whose window ends first) is placed slot after slot, each
 does not fit being skipped. The order serving the most candidates wins, then the one finishing
 first (the most room for the next orbit), then the first in list order. For a given order the
 earliest placement is optimal (a later window only delays the next), so within an orbit, from the
-previous orbit's end, the number of distinct targets served is the largest the rules above allow. Then the
-second objective, imaging time: where a window is cut by the next switch while its target stays
-observable, the next window moves later as far as that lengthens the shorter of the two (room on
-both sides for a late settling); the switches are set, and every window runs on to the end of its
-observable run or to the next switch, whichever comes first; windows never move earlier.
+previous orbit's end, the number of distinct targets served is the largest the rules above allow.
+Then the second objective, imaging time: where a window is cut by the next switch while its target
+stays observable, the next window moves later as far as that lengthens the shorter of the two (room
+on both sides for a late settling); the switches are set, and every window runs on to the end of
+its observable run or to the next switch, whichever comes first; windows never move earlier.
 Deterministic: no random numbers; the same scenario gives the same plan.
 
 **Limits.** Across orbits the plan is greedy: it maximises each orbit in turn and never gives up a
 target in one orbit to serve more in the next (a requirement on the worst orbit could prefer that),
 and the attitude an orbit ends in (hence the next slew) is not optimised. The roll law looks over
 the whole orbit from its start, not over the chosen window. Window edges are on the sample grid
-(``sample_step``). The lead is a plan, not a guarantee: the slew is assumed to run at the rate limit,
-but one during which the star tracker is blinded runs on TRIAD's coarse gains and can take many
-minutes (the attitude path is not modelled); the closed loop may also lose the target in a blind
-phase or fall into safe hold. The checks measure what it does.
+(``sample_step``). The lead is a plan, not a guarantee: the slew is assumed to run at the rate
+limit, but one during which the star tracker is blinded runs on TRIAD's coarse gains and can take
+many minutes (the attitude path is not modelled; over 191 such repoints of ``multi_target_mc``'s
+first 60 draws TRACK came a median 259 s and at the 90th percentile 1,106 s after the planned
+arrival: README); the closed loop may also lose the target in a blind phase or fall into safe hold.
+The checks measure what it does.
 """
 
 from __future__ import annotations
