@@ -239,9 +239,10 @@ class _Synthetic(sch._Planner):
         return np.array([0.0, 0.0, 0.0, 1.0])
 
 
-def _best_count(masks, need, acq, period_samples) -> int:
+def _best_count(masks, need, acq, period_samples, margin=0) -> int:
     """Brute force: the most targets with windows in orbit 0 over every order and every choice of
-    start samples (not only the earliest), with the planner's rules on a zero-time slew."""
+    start samples (not only the earliest), with the planner's rules on a zero-time slew (imaging
+    begins at least ``margin`` samples before the orbit's end)."""
     best = 0
 
     def extend(done, free):
@@ -251,7 +252,7 @@ def _best_count(masks, need, acq, period_samples) -> int:
             if k in done:
                 continue
             for r0, r1 in _runs(masks[k]):
-                if max(r0, free) >= period_samples:  # imaging would begin in the next orbit
+                if max(r0, free) >= period_samples - margin:  # imaging would begin (too) near the next orbit
                     continue
                 for j in range(max(r0, free) + acq, r1 - need + 1):
                     extend(done | {k}, j + need)
@@ -262,23 +263,81 @@ def _best_count(masks, need, acq, period_samples) -> int:
 
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(st.lists(st.lists(st.tuples(st.integers(0, 40), st.integers(1, 30)), min_size=1, max_size=2),
-                min_size=2, max_size=3))
-def test_within_an_orbit_the_search_serves_the_most_targets(intervals):
+                min_size=2, max_size=3), st.integers(0, 3))
+def test_within_an_orbit_the_search_serves_the_most_targets(intervals, margin):
     """On synthetic observability (runs of samples per target, zero-time slews) the number of targets
     the planner serves in the first orbit equals a brute force over every order and every start,
-    earliest or not: placing each window as early as possible and trying every order is optimal.
-    (A greedy earliest-finishing choice is not: target A observable 0-100, B 5-25 with 15-long
-    windows needs B first.)"""
+    earliest or not (a margin of 0-3 samples): placing each window as early as possible and trying
+    every order is optimal. (A greedy earliest-finishing choice is not: target A observable 0-100,
+    B 5-25 with 15-long windows needs B first.)"""
     n = 80
     masks = np.zeros((len(intervals), n), bool)
     for k, runs in enumerate(intervals):
         for a, length in runs:
             masks[k, a : a + length] = True
-    options = sch.PlannerOptions(min_window=5.0, margin=0.0, acquisition=2.0, settle=0.0, sample_step=1.0)
+    options = sch.PlannerOptions(min_window=5.0, margin=float(margin), acquisition=2.0, settle=0.0, sample_step=1.0)
     planner = _Synthetic(masks, options, period=60.0)
     plan = planner.run()
     assert plan.orbits[0].complete
-    assert len(plan.orbits[0].served) == _best_count(masks, need=5, acq=2, period_samples=60)
+    assert len(plan.orbits[0].served) == _best_count(masks, need=5 + margin, acq=2, period_samples=60, margin=margin)
+
+
+def _synthetic_masks(n, **runs):
+    masks = np.zeros((len(runs), n), bool)
+    for k, spans in enumerate(runs.values()):
+        for a, b in spans:
+            masks[k, a : b + 1] = True
+    return masks
+
+
+def _counted_per_orbit(plan, masks, late: float = 0.0) -> list[int]:
+    """What ADCS-OBS-002's rule counts for a plan on synthetic observability: each slot's target is
+    imaged where it is observable from the slot's arrival (``late`` seconds later: a loop that settles
+    late) to the next switch; a target is served in an orbit when it has a window of ``min_window``
+    starting there (the checks' own per-orbit windows, :func:`metrics.longest_window_per_orbit`)."""
+    from gnbverify.checks import metrics
+
+    o = plan.options
+    t = np.arange(masks.shape[1]) * o.sample_step
+    switches = np.array([x.switch for x in plan.slots])
+    active = np.searchsorted(switches, t, side="right") - 1
+    k = np.array([plan.slots[i].target for i in active])
+    arrived = t >= np.array([plan.slots[i].arrival for i in active]) + late
+    ok = masks[k, np.arange(t.size)] & arrived
+    served = sum(metrics.longest_window_per_orbit(t, ok & (k == j), plan.period, o.orbits_from) >= o.min_window
+                 for j in range(len(masks)))
+    return [int(x) for x in served]
+
+
+def test_a_run_that_straddles_the_orbit_start_is_served_by_delaying_the_switch():
+    """Target B (T1) is observable from 50 s, before orbit 1 starts at 60 s, to 75 s; A (T0) from 70 s.
+    Imaging B first in orbit 1 needs the switch to B delayed until 60 s (zero-time slews here), so
+    that its imaging starts in orbit 1 and not in orbit 0 (where B was already served from its first
+    run); A's window of orbit 0 runs on meanwhile. After A's window B's run is too short. So only a
+    planner that delays the switch serves both in orbit 1, and the checks' own count on the imaging
+    the plan gives agrees with the plan."""
+    masks = _synthetic_masks(150, A=[(10, 40), (70, 110)], B=[(0, 8), (50, 75)])
+    options = sch.PlannerOptions(min_window=5.0, margin=0.0, acquisition=2.0, settle=0.0, sample_step=1.0)
+    plan = _Synthetic(masks, options, period=60.0).run()
+    assert [sorted(o.served) for o in plan.orbits[:2]] == [["T0", "T1"], ["T0", "T1"]]
+    (b,) = [x for x in plan.slots if x.name == "T1" and x.orbit == 1]
+    assert b.switch >= 60.0  # the slew (zero here) ends at or after T_1: imaging cannot begin in orbit 0
+    assert _counted_per_orbit(plan, masks) == [2, 2]
+
+
+def test_a_window_planned_at_the_orbit_end_keeps_a_margin_for_a_late_settling():
+    """A (T0) is observable from 57 s, 3 s before orbit 1 starts; B (T1) at the start. A window of A
+    beginning at 57 s would be counted for orbit 0 only if the loop settles on time: 4 s late (less
+    than the 5 s margin) it begins in orbit 1. The planner counts A for orbit 1 (its switch waits
+    for T_1), and the checks' count agrees with the plan with the loop on time and late alike."""
+    masks = _synthetic_masks(150, A=[(57, 100)], B=[(0, 30)])
+    options = sch.PlannerOptions(min_window=5.0, margin=5.0, acquisition=2.0, settle=0.0, sample_step=1.0)
+    plan = _Synthetic(masks, options, period=60.0).run()
+    assert [o.served for o in plan.orbits[:2]] == [("T1",), ("T0",)]
+    for x in (x for x in plan.slots if not np.isnan(x.imaging_start)):
+        begin = np.flatnonzero(masks[x.target] & (np.arange(150) >= x.arrival))[0]  # sample_step 1 s
+        assert begin < (x.orbit + 1) * plan.period - options.margin
+    assert _counted_per_orbit(plan, masks) == _counted_per_orbit(plan, masks, late=4.0) == [1, 1]
 
 
 def test_a_planned_scenario_runs_end_to_end_through_simulate_and_adcs_obs_002():
