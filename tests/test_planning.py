@@ -92,7 +92,8 @@ def test_slots_never_overlap_and_leave_slew_settling_and_allowance(paper_case):
     for i, s in _imaging_slots(plan):
         slew = np.pi if i == 0 else float(quat_angle_between(slots[i - 1].q_desired, s.q_desired))
         assert s.slew_angle == pytest.approx(slew, abs=1e-12)
-        assert s.imaging_start >= s.switch + slew / rate + o.settle + o.acquisition - 1e-6
+        wait = max(o.acquisition, o.blinded_track_delay) if s.blinded_slew else o.acquisition
+        assert s.imaging_start >= s.switch + slew / rate + o.settle + wait - 1e-6
         assert s.imaging_end - s.imaging_start >= o.min_window + o.margin - 1e-6
         if i + 1 < len(slots):
             assert s.imaging_end <= slots[i + 1].switch + 1e-9
@@ -232,8 +233,14 @@ class _Synthetic(sch._Planner):
         return sch._Orbital(np.array([0.0, 0.0, 0.0, 1.0]), obs, np.concatenate([[0], np.cumsum(~obs)]), runs,
                             runs[:, 0].copy())
 
+    blind_switches = None
+    """Switch samples from which the slew is blinded (a bool mask), or None: never."""
+
     def slew_time(self, slew):
         return self.o.settle  # no slew: the attitude is the same for every target
+
+    def slew_blinded(self, q_from, q_to, j0):
+        return self.blind_switches is not None and bool(self.blind_switches[j0])
 
     def attitude(self, k, t0):
         return np.array([0.0, 0.0, 0.0, 1.0])
@@ -340,6 +347,29 @@ def test_a_window_planned_at_the_orbit_end_keeps_a_margin_for_a_late_settling():
     assert _counted_per_orbit(plan, masks) == _counted_per_orbit(plan, masks, late=4.0) == [1, 1]
 
 
+def test_a_slew_through_a_blinded_tracker_gets_the_blinded_lead():
+    """A (T0) is observable 0-40 s, B (T1) 0-100 s (zero-time slews, an allowance of 2 s). Where the
+    tracker sees along the slew, B's window begins the allowance after the switch; where it is
+    blinded along every slew from 10 s on, it begins ``blinded_track_delay`` (12 s) after the
+    switch to B (the loop on TRIAD's coarse gains: README, 191 repoints), and the slot says so. The
+    checks' count agrees with the plan for a loop that enters TRACK up to that delay late."""
+    masks = _synthetic_masks(150, A=[(0, 40)], B=[(0, 100)])
+    options = sch.PlannerOptions(min_window=5.0, margin=0.0, acquisition=2.0, settle=0.0, blinded_track_delay=12.0,
+                                 sample_step=1.0, orbits_from=0.0)
+    clear = _Synthetic(masks, options, period=60.0)
+    blinded = _Synthetic(masks, options, period=60.0)
+    blinded.blind_switches = np.arange(150) >= 10
+    for planner, lead, flag in ((clear, 2.0, False), (blinded, 12.0, True)):
+        plan = planner.run()
+        b = next(x for x in plan.slots if x.name == "T1" and x.orbit == 0)
+        assert plan.orbits[0].served == ("T0", "T1")
+        assert b.blinded_slew is flag
+        if flag:
+            assert b.switch >= 10.0 and b.arrival == b.switch + 10.0  # the delay beyond the allowance
+        assert b.imaging_start - b.switch >= lead
+        assert _counted_per_orbit(plan, masks, late=lead - options.acquisition)[0] == 2
+
+
 def test_a_planned_scenario_runs_end_to_end_through_simulate_and_adcs_obs_002():
     """multi_target_mc's base case (the paper's geometry) with the planner: one flight-software slot
     per planned slot (a target in several), the log names each slot's target, the schedule carries
@@ -400,3 +430,14 @@ def test_dispersed_planner_options_reach_the_plan(tmp_path):
         assert built["planner.margin"] == pytest.approx(spec.drawn["planner.margin"])
         drawn.append(spec.drawn["planner.settle"])
     assert drawn[0] != drawn[1]
+
+
+def test_a_negative_blinded_track_delay_is_refused_naming_the_field():
+    """The scenario schema refuses a negative delay with the field's name (the planner's options
+    refuse it too)."""
+    from pydantic import ValidationError
+
+    with pytest.raises(ValidationError, match="blinded_track_delay must not be negative"):
+        planned(planner={"orbits_from": "30 min", "blinded_track_delay": "-1 s"})
+    with pytest.raises(ValueError, match="blinded_track_delay"):
+        sch.PlannerOptions(blinded_track_delay=-1.0)

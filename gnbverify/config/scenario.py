@@ -499,6 +499,10 @@ class PlannerCfg(_Model):
     """The requirement's acquisition allowance after each switch (ADCS-PNT-001's 10 min)."""
     settle: Duration = "60 s"
     """Settling after a slew at the rate limit (measured in the closed loop: 39-41 s)."""
+    blinded_track_delay: Duration = "10 min"
+    """After a slew along which the star tracker is blinded the planned window begins at least this
+    long after the rate-limit arrival, where ``acquisition`` is shorter. Default: the allowance (no
+    longer lead); the measured 90th percentile of TRACK's delay (1,106 s) served fewer targets."""
     sample_step: Duration = "10 s"
     """Time step of the observability samples: window edges are known to one step."""
     orbits_from: Duration = "0 s"
@@ -521,7 +525,7 @@ class PlannerCfg(_Model):
                              f"{f' ({window:g} s)' if window is not None else ''}, got {v:g} s")
         return v
 
-    @field_validator("margin", "acquisition", "settle", "orbits_from")
+    @field_validator("margin", "acquisition", "settle", "blinded_track_delay", "orbits_from")
     @classmethod
     def _not_negative(cls, v: float, info) -> float:
         if v < 0:

@@ -97,6 +97,44 @@ def _tracker_status_batch_nb(a_body_eci, r_eci, sun_dir, moon_dir, illum, t, cfg
         out[j] = status
 
 
+@njit(cache=True)
+def _tracker_status_along_nb(a_body_eci, r_eci, sun_dir, moon_dir, illum, t, cfg, out):
+    """As :func:`_tracker_status_batch_nb`, with its own attitude ``a_body_eci[j]`` at each sample (a
+    slew's path)."""
+    n_stars = cfg.min_stars
+    noise = np.zeros((n_stars, 2))
+    out_body = np.empty((n_stars, 3))
+    out_eci = np.empty((n_stars, 3))
+    out_index = np.empty(n_stars, dtype=np.int64)
+    omega = np.zeros(3)
+    for j in range(r_eci.shape[0]):
+        status, _ = star_tracker_vectors_nb(a_body_eci[j], omega, r_eci[j], sun_dir[j], moon_dir[j], illum[j], t[j],
+                                            cfg, noise, out_body, out_eci, out_index)
+        out[j] = status
+
+
+def tracker_status_along(q_desired: np.ndarray, geometry: Geometry, tracker: StarTracker, samples: np.ndarray, *,
+                         eclipse: str = "cylindrical") -> np.ndarray:
+    """The star tracker's status (:class:`~gnbverify.sensors.star_tracker.TrackerStatus` codes) at the
+    attitude ``q_desired[j]`` ``(n, 4)`` (scalar last, ECI to body) at sample ``samples[j]`` of
+    ``geometry``: the same kernel and order as :func:`target_observability`, at zero body rate (a
+    slew at the rate limit stays below the tracker's own rate limit)."""
+    idx = np.asarray(samples, np.int64)
+    q = np.atleast_2d(np.asarray(q_desired, float))
+    if q.shape[0] != idx.size:
+        raise ValueError(f"{q.shape[0]} attitudes for {idx.size} samples")
+    r = np.ascontiguousarray(geometry.r_eci[idx])
+    sun = geometry.sun_eci[idx]
+    sun_dir = np.ascontiguousarray(sun - r)
+    moon_dir = np.ascontiguousarray(geometry.moon_eci[idx] - r)
+    illum = np.ascontiguousarray(illumination(r, sun, eclipse), dtype=float)
+    a = np.ascontiguousarray(np.array([quat_to_dcm(x) for x in q]).reshape(-1, 3, 3))
+    out = np.empty(idx.size, np.int64)
+    _tracker_status_along_nb(a, r, sun_dir, moon_dir, illum, np.ascontiguousarray(geometry.t[idx], float),
+                             tracker.config, out)
+    return out
+
+
 @dataclass(frozen=True)
 class Observability:
     """Per target ``k`` and sample ``j`` of a :class:`Geometry`: whether the camera can see the

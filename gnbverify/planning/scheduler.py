@@ -29,6 +29,25 @@ Model (times from the scenario's epoch, SI):
   braking, settling under 0.5 deg, the 10 s TRACK hold; three repoints of
   ``paper_repoint_tania_australis`` and the former fixed ``multi_target_mc``), 118-252 s when it is
   blinded there (TRIAD's coarse gains), which the allowance covers.
+* **Blinded slews.** Where the star tracker is blinded somewhere along a slew, the loop flies it on
+  TRIAD's coarse gains and arrives late (:meth:`_Planner.slew_blinded`: the tracker's status by the
+  observability's kernel at zero rate on the shortest rotation from the previous slot's desired
+  attitude to the new one, at the samples a slew at the rate limit switched there passes, start
+  and end attitudes included; not for the first slot, whose start the ground does not know;
+  :attr:`Slot.blinded_slew`). Its window begins at least ``blinded_track_delay`` after the
+  rate-limit arrival where that exceeds ``acquisition``: the arrival is later by the excess, and
+  the allowance follows. A switch is admissible only with its own lead: one whose slew is blinded
+  is made at least the blinded lead before the arrival (switch and hold times are checked
+  likewise). The value to use would be measured, not derived: over 191 repoints of
+  ``multi_target_mc``'s first 60 draws blinded at some time before TRACK, TRACK came a median 259 s
+  and at the 90th percentile 1,106 s after the rate-limit arrival (README); the coarse loop's own
+  second-order settling (``coarse_natural_frequency`` 0.02 rad/s, damping 0.9: ``4 / (zeta
+  omega_n)`` = 222 s to 2 %) covers the median at best, not the tail, which also holds the blind
+  phases at the new attitude and re-acquisition. But with 1,106 s the closed loop served both
+  targets in every orbit in 34 of those 60 draws instead of 40 (README): switching a blinded lead
+  earlier moves the slew into other blind phases (the paper's base case then fell into safe hold
+  during its last, earlier slew). So the default is the allowance (600 s, the lead as before): the
+  check flags the slots at risk, and a longer lead needs a model of the loop's blind phases.
 * **Attribution.** A window counts for orbit ``o`` only if the camera cannot have begun imaging the
   target before ``T_o``: its observable run starts at or after ``T_o``, or the switch waits until the
   slew at the rate limit ends at ``T_o`` (the previous window runs on meanwhile). The first slot
@@ -66,12 +85,11 @@ Deterministic: no random numbers; the same scenario gives the same plan.
 target in one orbit to serve more in the next (a requirement on the worst orbit could prefer that),
 and the attitude an orbit ends in (hence the next slew) is not optimised. The roll law looks over
 the whole orbit from its start, not over the chosen window. Window edges are on the sample grid
-(``sample_step``). The lead is a plan, not a guarantee: the slew is assumed to run at the rate
-limit, but one during which the star tracker is blinded runs on TRIAD's coarse gains and can take
-many minutes (the attitude path is not modelled; over 191 such repoints of ``multi_target_mc``'s
-first 60 draws TRACK came a median 259 s and at the 90th percentile 1,106 s after the planned
-arrival: README); the closed loop may also lose the target in a blind phase or fall into safe hold.
-The checks measure what it does.
+(``sample_step``). The lead is a plan, not a guarantee: the slew's path is taken as the shortest
+rotation at the rate limit (the loop's own path is not modelled), and by default a blinded slew
+leads as a seeing one (above), so a fifth of such repoints arrive after the allowance; the closed
+loop may also lose the target in a blind phase or fall into safe hold. The checks measure what it
+does.
 """
 
 from __future__ import annotations
@@ -87,8 +105,10 @@ import pandas as pd
 from ..attitude import quat_angle_between
 from ..control.pointing import RollLaw, roll_law_quaternion
 from ..environment.ephemeris import sun_position_eci
+from scipy.spatial.transform import Rotation, Slerp
+
 from ..sensors.star_tracker import StarTracker, TrackerStatus
-from .observability import Geometry, target_observability
+from .observability import Geometry, target_observability, tracker_status_along
 
 MAX_EXHAUSTIVE = 5
 """Most candidates for which every order is tried in each orbit (5! = 120 orders)."""
@@ -112,6 +132,12 @@ class PlannerOptions:
     """The requirement's acquisition allowance after a switch [s] (ADCS-PNT-001: 10 min)."""
     settle: float = 60.0
     """Settling after the slew [s] (module docstring)."""
+    blinded_track_delay: float = 600.0
+    """After a slew along which the star tracker is blinded (at the start attitude, on the slerp path
+    or at its end, at the rate limit's times), the planned window begins at least this long after
+    the rate-limit arrival (``slew_time``), where ``acquisition`` is shorter [s]. Default: the
+    allowance, i.e. no longer lead; the measured 90th percentile (1,106 s) served fewer targets in
+    the closed loop (module docstring)."""
     sample_step: float = 10.0
     """Time step of the observability samples [s]: window edges are known to one step."""
     orbits_from: float = 0.0
@@ -122,7 +148,7 @@ class PlannerOptions:
             raise ValueError(f"min_window must be a positive time, got {self.min_window!r} s")
         if not (np.isfinite(self.sample_step) and 0.0 < self.sample_step <= self.min_window):
             raise ValueError(f"sample_step must be positive and at most min_window, got {self.sample_step!r} s")
-        for name in ("margin", "acquisition", "settle", "orbits_from"):
+        for name in ("margin", "acquisition", "settle", "blinded_track_delay", "orbits_from"):
             v = getattr(self, name)
             if not (np.isfinite(v) and v >= 0.0):
                 raise ValueError(f"{name} must be a time >= 0, got {v!r} s")
@@ -160,7 +186,8 @@ class Slot:
     switch: float
     """Switch time [s]: the slot starts here (the flight software's ``target_start``)."""
     arrival: float
-    """Switch + slew at the rate limit + settling [s]: on target."""
+    """Switch + slew at the rate limit + settling [s]: on target; after a blinded slew (below) later
+    by what ``blinded_track_delay`` exceeds ``acquisition`` by."""
     imaging_start: float
     """Planned start of the imaging window [s]: at least the acquisition allowance after the
     arrival, where the camera can image the target (it may image it from the arrival on)."""
@@ -173,6 +200,8 @@ class Slot:
     """The slot's desired attitude (scalar last, ECI to body)."""
     hold: bool = False
     """A hold: the camera stays on the target, with a roll for the star tracker over a wait."""
+    blinded_slew: bool = False
+    """The star tracker is blinded somewhere along the slew into this slot (its lead is longer)."""
 
 
 @dataclass(frozen=True)
@@ -237,6 +266,10 @@ class _Candidate:
     orbit: int
     slew: float
     """Rotation angle from the previous slot's attitude [rad]."""
+    lead: float
+    """Switch to on target [s] (:meth:`_Planner.lead`)."""
+    blinded: bool
+    """The star tracker is blinded along the slew from the switch :meth:`_Planner.place` chose."""
     arrival: int
     """Sample from which the spacecraft is on target with the star tracker available (switch at the
     earliest)."""
@@ -266,6 +299,7 @@ class _Planner:
         self.need = int(np.ceil((options.min_window + options.margin) / self.h - 1e-9))
         """Sample intervals in a window of ``min_window + margin``."""
         self._cache: dict[tuple[int, int], _Orbital] = {}
+        self._blinded: dict[tuple[bytes, bytes, int], bool] = {}
 
     def orbit_start(self, o: int) -> float:
         return self.o.orbits_from + o * self.period
@@ -281,6 +315,30 @@ class _Planner:
     def slew_time(self, slew: float) -> float:
         """Slew at the rate limit plus settling [s]."""
         return slew / self.p.max_slew_rate + self.o.settle
+
+    def slew_blinded(self, q_from: np.ndarray, q_to: np.ndarray, j0: int) -> bool:
+        """Whether the star tracker is blinded somewhere along the slew from ``q_from`` to ``q_to``
+        switched at sample ``j0``: its status (the observability's kernel) on the shortest rotation
+        (slerp) at the samples a slew at the rate limit passes, from the start attitude at the
+        switch to the end attitude when the slew ends (inclusive)."""
+        key = (q_from.tobytes(), q_to.tobytes(), int(j0))
+        if key not in self._blinded:
+            angle = float(quat_angle_between(q_from, q_to))
+            duration = angle / self.p.max_slew_rate
+            j1 = self.index_ceil(self.t[j0] + duration)
+            idx = np.arange(j0, min(j1, self.t.size - 1) + 1)
+            frac = np.clip((self.t[idx] - self.t[j0]) / duration, 0.0, 1.0) if duration > 0.0 else np.ones(idx.size)
+            if j1 >= self.t.size:  # the slew ends after the last sample: its end attitude there
+                frac[-1] = 1.0
+            path = Slerp([0.0, 1.0], Rotation.from_quat(np.array([q_from, q_to])))(frac).as_quat()
+            status = tracker_status_along(path, self.g, self.tracker, idx, eclipse=self.p.eclipse)
+            self._blinded[key] = bool(np.any(status != TrackerStatus.OK))
+        return self._blinded[key]
+
+    def lead(self, slew: float, blinded: bool) -> float:
+        """Switch to on target [s]: :meth:`slew_time`; for a blinded slew plus what
+        ``blinded_track_delay`` exceeds ``acquisition`` by (the allowance follows the arrival)."""
+        return self.slew_time(slew) + (max(0.0, self.o.blinded_track_delay - self.o.acquisition) if blinded else 0.0)
 
     def attitude(self, k: int, t0: float) -> np.ndarray:
         """Target ``k``'s desired attitude by the roll law, planned at ``t0`` for one orbit."""
@@ -349,12 +407,15 @@ class _Planner:
                 if j >= self.t.size:
                     return None
                 t_switch = max(t_free, float(self.t[j]))
-            arrival = self.index_ceil(max(t_switch + self.slew_time(slew), self.t[c0]))
+            blinded = prev is not None and self.slew_blinded(self.orbital(prev.target, prev.orbit).q, a.q,
+                                                             self.index_ceil(t_switch))
+            lead = self.lead(slew, blinded)
+            arrival = self.index_ceil(max(t_switch + lead, self.t[c0]))
             if arrival >= self.t.size:
                 return None
             start = max(int(r0), self.index_ceil(self.t[arrival] + self.o.acquisition))
             if start + self.need <= r1 and max(self.t[r0], self.t[arrival]) < latest_begin:
-                return _Candidate(k, o, slew, arrival, start, start + self.need, int(r0), int(r1))
+                return _Candidate(k, o, slew, lead, blinded, arrival, start, start + self.need, int(r0), int(r1))
         return None
 
     def sequence(self, order: Sequence[int] | None, o: int, t_free: float,
@@ -442,7 +503,7 @@ class _Planner:
             b_limit = b.run_end
             if i + 2 < len(out):
                 c = out[i + 2]
-                b_limit = min(b_limit, self.index_floor(self.t[c.arrival] - self.slew_time(c.slew)))
+                b_limit = min(b_limit, self.index_floor(self.t[c.arrival] - c.lead))
                 hi = min(hi, b_limit - b.end)
                 if c.target == b.target:  # keep the break in observability before c's window
                     dark = np.flatnonzero(~self.orbital(c.target, c.orbit).obs[b.end + 1 : c.start])
@@ -452,7 +513,7 @@ class _Planner:
             d = np.arange(hi + 1)
             begins = np.maximum(self.t[b.run_start], self.t[b.arrival + d])
             d = d[begins < self.orbit_start(b.orbit + 1) - self.o.margin - _EPS]  # holds at d = 0 (place())
-            switch = np.floor((self.t[b.arrival + d] - self.slew_time(b.slew)) / self.h + 1e-9).astype(int)
+            switch = np.floor((self.t[b.arrival + d] - b.lead) / self.h + 1e-9).astype(int)
             shortest = np.minimum(np.minimum(a.run_end, switch) - a.start, b_limit - (b.start + d))
             best = int(d[np.argmax(shortest)])
             out[i + 1] = replace(b, arrival=b.arrival + best, start=b.start + best, end=b.end + best)
@@ -475,13 +536,23 @@ class _Planner:
         if a.target == b.target:
             return a.end  # the break in imaging found by place() lies after this
         lo = max(a.end, self.earliest_switch(b.orbit, b.slew, b.run_start))
-        hi = max(lo, self.index_floor(self.t[b.arrival] - self.slew_time(b.slew)))
-        if self.holds:
-            return hi
+        hi = max(lo, self.index_floor(self.t[b.arrival] - b.lead))
         j = np.arange(lo, hi + 1)
+        lead = np.full(j.size, b.lead)
+        if not b.blinded:  # a switch whose slew is blinded arrives in time only if made a blinded lead early
+            qa, qb = self.orbital(a.target, a.orbit).q, self.orbital(b.target, b.orbit).q
+            hi_blind = self.index_floor(self.t[b.arrival] - self.lead(b.slew, True))
+            if self.holds:  # the latest such switch (the slew from a hold is checked in slots())
+                return int(next((x for x in j[::-1] if x <= hi_blind or not self.slew_blinded(qa, qb, int(x))), lo))
+            blinded = np.array([bool(self.slew_blinded(qa, qb, int(x))) for x in j])
+            keep = ~blinded | (j <= hi_blind)
+            keep[0] |= not keep.any()  # none: lo, which place() saw clear before any balancing
+            j, lead = j[keep], np.where(blinded[keep], self.lead(b.slew, True), b.lead)
+        elif self.holds:
+            return hi
         blind_a = self.orbital(a.target, a.orbit).blind
         blind_b = self.orbital(b.target, b.orbit).blind
-        arrive = np.minimum(np.ceil((self.t[j] + self.slew_time(b.slew)) / self.h - 1e-9).astype(int), b.start)
+        arrive = np.minimum(np.ceil((self.t[j] + lead) / self.h - 1e-9).astype(int), b.start)
         cost = (blind_a[j] - blind_a[a.end]) + (blind_b[b.start] - blind_b[arrive])
         return int(j[np.flatnonzero(cost == cost.min())[-1]])
 
@@ -524,6 +595,8 @@ class _Planner:
             h = self.hold(first.target, a.q, a.blind, lo, first.arrival)
             if h is not None:
                 sw = self.index_floor(self.t[first.arrival] - self.slew_time(h[1]))
+                if sw >= lo and self.slew_blinded(h[0], a.q, sw):  # the roll back crosses a blinded tracker
+                    sw = self.index_floor(self.t[first.arrival] - self.lead(h[1], True))
                 if sw >= lo:
                     out.append(Slot(first.target, self.names[first.target], 0.0, self.slew_time(np.pi), nan, nan,
                                     -1, float(np.pi), h[0], hold=True))
@@ -539,16 +612,20 @@ class _Planner:
                 end = max(c.end, min(c.run_end, sw))
                 held = self.hold(c.target, a.q, a.blind, end, sw) if nxt.target != c.target else None
                 if held is not None:  # the slew to the next slot now starts from the hold's attitude
-                    slew_next = float(quat_angle_between(held[0], self.orbital(nxt.target, nxt.orbit).q))
-                    late = self.index_floor(self.t[nxt.arrival] - self.slew_time(slew_next))
+                    q_next = self.orbital(nxt.target, nxt.orbit).q
+                    slew_next = float(quat_angle_between(held[0], q_next))
+                    late = self.index_floor(self.t[nxt.arrival] - self.lead(slew_next, nxt.blinded))
+                    if not nxt.blinded and self.slew_blinded(held[0], q_next, max(late, 0)):
+                        late = self.index_floor(self.t[nxt.arrival] - self.lead(slew_next, True))
                     earliest = max(self.index_ceil(self.t[end] + self.slew_time(held[1])),
                                    self.earliest_switch(nxt.orbit, slew_next, nxt.run_start))  # attribution
                     if late >= earliest:
                         sw = late
                     else:
                         held = None
-            out.append(Slot(c.target, self.names[c.target], t_switch, t_switch + self.slew_time(slew),
-                            float(self.t[c.start]), float(self.t[end]), c.orbit, slew, a.q))
+            blinded = q_prev is not None and self.slew_blinded(q_prev, a.q, self.index_ceil(t_switch))
+            out.append(Slot(c.target, self.names[c.target], t_switch, t_switch + self.lead(slew, blinded),
+                            float(self.t[c.start]), float(self.t[end]), c.orbit, slew, a.q, blinded_slew=blinded))
             q_prev = a.q
             if held is not None:
                 t_hold = float(self.t[end])

@@ -186,6 +186,7 @@ def planner_options(s: Scenario) -> PlannerOptions:
     """The scenario's planner options (SI)."""
     c = s.planner_options
     return PlannerOptions(min_window=c.min_window, margin=c.margin, acquisition=c.acquisition, settle=c.settle,
+                          blinded_track_delay=c.blinded_track_delay,
                           sample_step=c.sample_step, orbits_from=c.orbits_from)
 
 
@@ -502,7 +503,8 @@ def built_parameters(case: CaseModel) -> dict[str, object]:
     else:  # the options the planner ran with, and its slots (no scenario path: the plan's output)
         o = case.plan.options
         out.update({f"planner.{name}": float(getattr(o, name)) for name in
-                    ("min_window", "margin", "acquisition", "settle", "sample_step", "orbits_from")})
+                    ("min_window", "margin", "acquisition", "settle", "blinded_track_delay", "sample_step",
+                     "orbits_from")})
         for k in range(fsw.target_start.shape[0]):
             out[f"slots.{k}.start"] = float(fsw.target_start[k])
     return out
