@@ -101,12 +101,11 @@ from typing import NamedTuple
 
 import numpy as np
 import pandas as pd
+from scipy.spatial.transform import Rotation, Slerp
 
 from ..attitude import quat_angle_between
 from ..control.pointing import RollLaw, roll_law_quaternion
 from ..environment.ephemeris import sun_position_eci
-from scipy.spatial.transform import Rotation, Slerp
-
 from ..sensors.star_tracker import StarTracker, TrackerStatus
 from .observability import Geometry, target_observability, tracker_status_along
 
@@ -201,7 +200,8 @@ class Slot:
     hold: bool = False
     """A hold: the camera stays on the target, with a roll for the star tracker over a wait."""
     blinded_slew: bool = False
-    """The star tracker is blinded somewhere along the slew into this slot (its lead is longer)."""
+    """The star tracker is blinded somewhere along the slew into this slot (its lead is longer where
+    ``blinded_track_delay`` exceeds ``acquisition``)."""
 
 
 @dataclass(frozen=True)
