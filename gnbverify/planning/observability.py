@@ -81,26 +81,10 @@ class Geometry:
 
 
 @njit(cache=True)
-def _tracker_status_batch_nb(a_body_eci, r_eci, sun_dir, moon_dir, illum, t, cfg, out):
-    """The tracker's status (its own kernel) at the fixed attitude ``a_body_eci`` for every sample,
-    at zero body rate; it looks for ``min_stars`` stars, which decides ``FEW_STARS`` as tracking
-    the ``max_tracked`` brightest would."""
-    n_stars = cfg.min_stars
-    noise = np.zeros((n_stars, 2))
-    out_body = np.empty((n_stars, 3))
-    out_eci = np.empty((n_stars, 3))
-    out_index = np.empty(n_stars, dtype=np.int64)
-    omega = np.zeros(3)
-    for j in range(r_eci.shape[0]):
-        status, _ = star_tracker_vectors_nb(a_body_eci, omega, r_eci[j], sun_dir[j], moon_dir[j], illum[j], t[j],
-                                            cfg, noise, out_body, out_eci, out_index)
-        out[j] = status
-
-
-@njit(cache=True)
 def _tracker_status_along_nb(a_body_eci, r_eci, sun_dir, moon_dir, illum, t, cfg, out):
-    """As :func:`_tracker_status_batch_nb`, with its own attitude ``a_body_eci[j]`` at each sample (a
-    slew's path)."""
+    """The tracker's status (its own kernel) at the attitude ``a_body_eci[j]`` at each sample (fixed
+    for an imaging attitude, changing along a slew's path), at zero body rate; it looks for
+    ``min_stars`` stars, which decides ``FEW_STARS`` as tracking the ``max_tracked`` brightest would."""
     n_stars = cfg.min_stars
     noise = np.zeros((n_stars, 2))
     out_body = np.empty((n_stars, 3))
@@ -189,7 +173,7 @@ def target_observability(targets_eci: np.ndarray, q_desired: np.ndarray, geometr
     status = np.empty((u.shape[0], t.size), np.int64)
     for k in range(u.shape[0]):
         camera[k] = target_observable(u[k], r, sun, camera_sun_exclusion, earth_limb_margin)
-        _tracker_status_batch_nb(np.ascontiguousarray(quat_to_dcm(q[k])), r, sun_dir, moon_dir, illum,
-                                 np.ascontiguousarray(t, float), cfg, status[k])
+        a_fixed = np.ascontiguousarray(np.broadcast_to(quat_to_dcm(q[k]), (t.size, 3, 3)))
+        _tracker_status_along_nb(a_fixed, r, sun_dir, moon_dir, illum, np.ascontiguousarray(t, float), cfg, status[k])
     sun_angle = np.arccos(np.clip(st_eci @ sun_unit.T, -1.0, 1.0))
     return Observability(t, camera, status, sun_angle)
