@@ -301,19 +301,12 @@ class Dispersion(_Model):
             kind = "time"  # a spread of dates is a duration
         return _si(v, kind, info.field_name)
 
-    @field_validator("moment_sigma", mode="before")
+    @field_validator("moment_sigma", "axis_sigma", mode="before")
     @classmethod
-    def _moment_sigma(cls, v):
-        if v is None:
-            return v
-        return _si(v, "dimensionless", "moment_sigma")
-
-    @field_validator("axis_sigma", mode="before")
-    @classmethod
-    def _axis_sigma(cls, v):
-        if v is None:
-            return v
-        return _si(v, "angle", "axis_sigma")
+    def _inertia_sigmas(cls, v, info: ValidationInfo):
+        """The ``inertia`` distribution's spreads: relative (``moment_sigma``) and an angle (``axis_sigma``)."""
+        kind = {"moment_sigma": "dimensionless", "axis_sigma": "angle"}[info.field_name]
+        return v if v is None else _si(v, kind, info.field_name)
 
     @field_validator("magnitude", mode="before")
     @classmethod
