@@ -445,3 +445,26 @@ def test_params_validation(min_stars, max_tracked):
     else:
         with pytest.raises(ValueError):
             StarTrackerParams(min_stars=min_stars, max_tracked=max_tracked)
+
+
+def test_batch_status_is_the_single_kernel_at_every_pair():
+    """The batch kernel (per-sample quantities hoisted) gives exactly the single-boresight kernel's
+    status, over random boresights, positions inside and outside the sphere, Sun directions and
+    illuminations (shadow, penumbra, sunlit)."""
+    from gnbverify.sensors.star_tracker import (StarTrackerParams, sun_earth_status_batch_nb,
+                                                sun_earth_status_nb)
+
+    rng = np.random.default_rng(7)
+    ex = StarTrackerParams().exclusions
+    m, n = 60, 80
+    b = rng.normal(size=(m, 3))
+    b /= np.linalg.norm(b, axis=1, keepdims=True)
+    r = rng.normal(size=(n, 3))
+    r *= (R_EARTH + rng.uniform(-1.0e5, 3.0e6, size=(n, 1))) / np.linalg.norm(r, axis=1, keepdims=True)
+    sun = rng.normal(size=(n, 3)) * 1.5e11
+    illum = rng.choice([0.0, 0.4, 1.0], size=n)
+    out = np.empty((m, n), np.int64)
+    sun_earth_status_batch_nb(b, r, sun, illum, ex, out)
+    single = np.array([[sun_earth_status_nb(*b[i], r[k], sun[k], illum[k], ex) for k in range(n)] for i in range(m)])
+    np.testing.assert_array_equal(out, single)
+    assert len(np.unique(out)) == 3  # SUN, EARTH and OK all occur

@@ -112,7 +112,7 @@ def tracker_status_along(q_desired: np.ndarray, geometry: Geometry, tracker: Sta
     sun_dir = np.ascontiguousarray(sun - r)
     moon_dir = np.ascontiguousarray(geometry.moon_eci[idx] - r)
     illum = np.ascontiguousarray(illumination(r, sun, eclipse), dtype=float)
-    a = np.ascontiguousarray(np.array([quat_to_dcm(x) for x in q]).reshape(-1, 3, 3))
+    a = np.ascontiguousarray(quat_to_dcm(q).reshape(-1, 3, 3))
     out = np.empty(idx.size, np.int64)
     _tracker_status_along_nb(a, r, sun_dir, moon_dir, illum, np.ascontiguousarray(geometry.t[idx], float),
                              tracker.config, out)

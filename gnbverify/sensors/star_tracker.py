@@ -483,11 +483,42 @@ def sun_earth_status_nb(bx: float, by: float, bz: float, r_eci: np.ndarray, sun_
 def sun_earth_status_batch_nb(boresight_eci: np.ndarray, r_eci: np.ndarray, sun_dir: np.ndarray,
                               illumination: np.ndarray, ex: TrackerExclusions, out: np.ndarray) -> None:
     """:func:`sun_earth_status_nb` for every boresight ``(m, 3)`` (unit) at every sample ``(n, 3)``
-    of position, Sun direction and illumination, into ``out`` ``(m, n)``."""
-    for i in range(boresight_eci.shape[0]):
-        bx, by, bz = boresight_eci[i, 0], boresight_eci[i, 1], boresight_eci[i, 2]
-        for k in range(r_eci.shape[0]):
-            out[i, k] = sun_earth_status_nb(bx, by, bz, r_eci[k], sun_dir[k], illumination[k], ex)
+    of position, Sun direction and illumination, into ``out`` ``(m, n)``.
+
+    The same arithmetic in the same order, with what depends on the sample alone (the norms, the
+    dark-Earth and Earth-in-cone limits) computed once per sample rather than once per boresight;
+    only the boresights that have some of the Earth's sphere in their cone reach the sunlit-Earth
+    search (:func:`sunlit_earth_in_cone_nb`)."""
+    cos_sun = np.cos(ex.sun_exclusion)
+    q = R_EARTH / (R_EARTH + ex.atmosphere_height)
+    lit = -np.sqrt(max(1.0 - q * q, 0.0))
+    r1 = R_EARTH + ex.atmosphere_height
+    for k in range(r_eci.shape[0]):
+        r = r_eci[k]
+        s = sun_dir[k]
+        sunlit = illumination[k] > 0.0
+        sn = np.sqrt(s[0] ** 2 + s[1] ** 2 + s[2] ** 2)
+        rn = np.sqrt(r[0] ** 2 + r[1] ** 2 + r[2] ** 2)
+        dark_limit = np.arcsin(min((R_EARTH + ex.dark_limb_height) / rn, 1.0)) + ex.dark_earth_exclusion
+        inside = rn <= r1
+        hx, hy, hz = r[0] / rn, r[1] / rn, r[2] / rn
+        cone_limit = np.arcsin(r1 / rn) + ex.earth_exclusion
+        for i in range(boresight_eci.shape[0]):
+            bx, by, bz = boresight_eci[i, 0], boresight_eci[i, 1], boresight_eci[i, 2]
+            if sunlit and (bx * s[0] + by * s[1] + bz * s[2]) / sn > cos_sun:
+                out[i, k] = TrackerStatus.SUN
+                continue
+            cos_nadir = -(bx * r[0] + by * r[1] + bz * r[2]) / rn
+            if np.arccos(min(max(cos_nadir, -1.0), 1.0)) < dark_limit or inside:
+                out[i, k] = TrackerStatus.EARTH
+                continue
+            cos_beta = -(bx * hx + by * hy + bz * hz)
+            if np.arccos(min(max(cos_beta, -1.0), 1.0)) >= cone_limit:
+                out[i, k] = TrackerStatus.OK  # no point of the sphere in the cone
+            elif sunlit_earth_in_cone_nb(bx, by, bz, r, s, ex.earth_exclusion, ex.atmosphere_height) > lit:
+                out[i, k] = TrackerStatus.EARTH
+            else:
+                out[i, k] = TrackerStatus.OK
 
 
 @njit(cache=True)
