@@ -278,3 +278,32 @@ def matvec3_t_into_nb(m: np.ndarray, v: np.ndarray, scale: float, out: np.ndarra
     """``out = scale * m^T @ v`` for a 3x3 matrix (body to ECI with ``m = A``)."""
     for k in range(3):
         out[k] = scale * (m[0, k] * v[0] + m[1, k] * v[1] + m[2, k] * v[2])
+
+
+@njit(cache=True)
+def matvec_nb(m: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """``m @ v`` for a small ``(r, c)`` matrix by loops, a new vector: numba's ``@`` calls BLAS,
+    which for a 3 x 3 product costs about six times the arithmetic."""
+    out = np.empty(m.shape[0])
+    for k in range(m.shape[0]):
+        s = 0.0
+        for j in range(m.shape[1]):
+            s += m[k, j] * v[j]
+        out[k] = s
+    return out
+
+
+@njit(cache=True)
+def cross3_nb(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``a x b`` for two 3-vectors, a new vector (numba's ``np.cross`` costs three times this)."""
+    out = np.empty(3)
+    out[0] = a[1] * b[2] - a[2] * b[1]
+    out[1] = a[2] * b[0] - a[0] * b[2]
+    out[2] = a[0] * b[1] - a[1] * b[0]
+    return out
+
+
+@njit(cache=True)
+def dot3_nb(a: np.ndarray, b: np.ndarray) -> float:
+    """``a . b`` for two 3-vectors (numba's 1-D ``@`` calls BLAS)."""
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]

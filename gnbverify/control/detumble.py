@@ -20,6 +20,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from ..attitude import cross3_nb
+
 DEG = np.pi / 180.0
 
 
@@ -61,7 +63,7 @@ def bcross_dipole_nb(omega_body: np.ndarray, b_body: np.ndarray, k_det: float) -
     if bn == 0.0:
         return np.zeros(3)
     u = b_body / bn
-    return k_det / bn * np.cross(omega_body, u)
+    return k_det / bn * cross3_nb(omega_body, u)
 
 
 @njit(cache=True)

@@ -8,6 +8,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from ..attitude import cross3_nb, matvec_nb
+
 
 @njit(cache=True)
 def clip_dipole_nb(m: np.ndarray, m_max: float) -> np.ndarray:
@@ -28,8 +30,8 @@ def wheel_torque_command_nb(
     N x 3 pseudo-inverse A*. The wheels then exert ``-A h'`` on the body, which with the
     gyroscopic term of Euler's equations leaves exactly ``L`` (see the paper's proof).
     """
-    h_body = axes_body @ h_wheels
-    return -(axes_pinv @ (torque_cmd_body + np.cross(omega_body, h_body)))
+    h_body = matvec_nb(axes_body, h_wheels)
+    return -matvec_nb(axes_pinv, torque_cmd_body + cross3_nb(omega_body, h_body))
 
 
 @njit(cache=True)
@@ -50,7 +52,7 @@ def desat_dipole_paper_nb(h_body: np.ndarray, b_body: np.ndarray, torque_max: fl
     if bn == 0.0:
         return np.zeros(3)
     sgn = np.sign(h_body)
-    return torque_max * np.cross(sgn, b_body / bn) / bn
+    return torque_max * cross3_nb(sgn, b_body / bn) / bn
 
 
 @njit(cache=True)
@@ -63,4 +65,4 @@ def desat_dipole_cross_nb(h_body: np.ndarray, b_body: np.ndarray, gain: float) -
     b2 = b_body[0] ** 2 + b_body[1] ** 2 + b_body[2] ** 2
     if b2 == 0.0:
         return np.zeros(3)
-    return gain * np.cross(h_body, b_body) / b2
+    return gain * cross3_nb(h_body, b_body) / b2

@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from ..attitude import quat_conjugate_nb, quat_multiply_nb, quat_to_dcm_nb
+from ..attitude import cross3_nb, matvec3_nb, quat_conjugate_nb, quat_multiply_nb, quat_to_dcm_nb
 
 
 def gains_for(natural_frequency: float, damping: float, inertia: float) -> tuple[float, float]:
@@ -54,15 +54,15 @@ def tracking_torque_nb(
     """
     dq = quat_multiply_nb(q, quat_conjugate_nb(q_d))  # A(dq) = A(q) A(q_d)^T = A_e
     a_e = quat_to_dcm_nb(dq)
-    w_d_body = a_e @ omega_d
+    w_d_body = matvec3_nb(a_e, omega_d)
     w_e = omega_body - w_d_body
     vee = 4.0 * dq[3] * dq[:3]
     if max_slew_rate > 0.0:
         vn = np.sqrt(vee[0] ** 2 + vee[1] ** 2 + vee[2] ** 2)
         if k_a * vn > k_omega * max_slew_rate:
             vee = vee * (k_omega * max_slew_rate / (k_a * vn))
-    feedforward = inertia @ (a_e @ omega_d_dot - np.cross(w_e, w_d_body))
-    return -k_omega * w_e + np.cross(omega_body, inertia @ omega_body) + feedforward - k_a * vee
+    feedforward = matvec3_nb(inertia, matvec3_nb(a_e, omega_d_dot) - cross3_nb(w_e, w_d_body))
+    return -k_omega * w_e + cross3_nb(omega_body, matvec3_nb(inertia, omega_body)) + feedforward - k_a * vee
 
 
 def lyapunov(q: np.ndarray, omega_body: np.ndarray, q_d: np.ndarray, inertia: np.ndarray, k_a: float) -> float:

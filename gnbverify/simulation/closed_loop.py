@@ -28,7 +28,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-from ..attitude import quat_error_angle_nb, quat_error_rotvec_nb, quat_to_dcm_nb
+from ..attitude import dot3_nb, matvec3_nb, quat_error_angle_nb, quat_error_rotvec_nb, quat_to_dcm_nb
 from ..constants import R_EARTH
 from ..dynamics.truth import (DIAGNOSTICS, I_H, I_Q, I_R, I_W, MAX_WHEELS, diagnostics_nb, integrate_nb,
                               true_dipole_into_nb)
@@ -195,7 +195,7 @@ def new_peaks() -> np.ndarray:
 
 @njit(cache=True)
 def _angle(u, v):
-    c = (u[0] * v[0] + u[1] * v[1] + u[2] * v[2]) / np.sqrt((u @ u) * (v @ v))
+    c = (u[0] * v[0] + u[1] * v[1] + u[2] * v[2]) / np.sqrt(dot3_nb(u, u) * dot3_nb(v, v))
     return np.arccos(min(1.0, max(-1.0, c)))
 
 
@@ -203,7 +203,7 @@ def _angle(u, v):
 def target_visible_nb(r_eci, sun_dir, target_eci, q_desired, st_boresight_body, st_sun_exclusion, mission):
     """Is the target observable: line of sight clears the Earth + ``earth_limb_margin``, the Sun is
     outside the camera's exclusion angle, and outside the star tracker's at the desired attitude."""
-    rn = np.sqrt(r_eci @ r_eci)
+    rn = np.sqrt(dot3_nb(r_eci, r_eci))
     nadir = -r_eci / rn
     limb = np.arcsin(min(1.0, (R_EARTH + mission.earth_limb_margin) / rn))
     if _angle(target_eci, nadir) <= limb:
@@ -211,7 +211,7 @@ def target_visible_nb(r_eci, sun_dir, target_eci, q_desired, st_boresight_body, 
     if _angle(target_eci, sun_dir) <= mission.camera_sun_exclusion:
         return False
     a_d = quat_to_dcm_nb(q_desired)
-    st_eci = a_d.T @ st_boresight_body
+    st_eci = matvec3_nb(a_d.T, st_boresight_body)
     return _angle(st_eci, sun_dir) > st_sun_exclusion
 
 
@@ -233,7 +233,7 @@ def observe_nb(t, state, truth, sensors, fs, cmd, mission, peaks, hold):
     a = quat_to_dcm_nb(q)
     k = scheduled_target_nb(t, mission.target_start)
     if k >= 0:
-        e = _angle(a.T @ mission.camera_boresight_body, mission.target_eci[k])
+        e = _angle(matvec3_nb(a.T, mission.camera_boresight_body), mission.target_eci[k])
         p.pointing_error = max(p.pointing_error, e)
         hold[0].pointing_error = max(hold[0].pointing_error, e)
     ke = quat_error_angle_nb(fs.q_est, q)
@@ -243,7 +243,7 @@ def observe_nb(t, state, truth, sensors, fs, cmd, mission, peaks, hold):
     sun_eci = np.empty(3)
     sun_eci_into_nb(truth.eph, t, sun_eci)
     sun_dir = unit_from_to_nb(r, sun_eci)
-    st_angle = _angle(a.T @ sensors.star_tracker.boresight_body, sun_dir)
+    st_angle = _angle(matvec3_nb(a.T, sensors.star_tracker.boresight_body), sun_dir)
     p.st_sun_angle = min(p.st_sun_angle, st_angle)
     if st_angle < p.st_sun_angle_sunlit and illumination_nb(r, sun_eci, (truth.flags >> SHADOW_SHIFT) & 3) > 0.0:
         p.st_sun_angle_sunlit = st_angle
@@ -275,7 +275,7 @@ def log_row_nb(row, state, truth, sensors, so, fs, cmd, mission, hold):
     row.q_est[:] = fs.q_est
     row.omega_true[:] = w
     row.omega_est[:] = fs.omega_est
-    row.rate_true = np.sqrt(w @ w)
+    row.rate_true = np.sqrt(dot3_nb(w, w))
     true_dipole_into_nb(cmd.dipole, truth.params, row.dipole)  # the coils' dipole while on
     row.dipole_demand[:] = fs.dipole_demand
     row.control_torque[:] = fs.torque_cmd
@@ -284,7 +284,7 @@ def log_row_nb(row, state, truth, sensors, so, fs, cmd, mission, hold):
     row.torque_drag[:] = diag.torque_drag
     row.torque_srp[:] = diag.torque_srp
     row.torque_mag[:] = diag.torque_mag
-    row.b_field = np.sqrt(diags[0].b_body @ diags[0].b_body)
+    row.b_field = np.sqrt(dot3_nb(diags[0].b_body, diags[0].b_body))
     row.illumination = illumination
     row.eclipse = 1.0 if illumination < 1.0 else 0.0
     row.sun_valid = 1.0 if so.sun_valid else 0.0
@@ -294,17 +294,17 @@ def log_row_nb(row, state, truth, sensors, so, fs, cmd, mission, hold):
     cam = mission.camera_boresight_body
     st_boresight = sensors.star_tracker.boresight_body
     a = quat_to_dcm_nb(q)
-    cam_eci = a.T @ cam
-    row.st_sun_angle = _angle(a.T @ st_boresight, sun_dir)
+    cam_eci = matvec3_nb(a.T, cam)
+    row.st_sun_angle = _angle(matvec3_nb(a.T, st_boresight), sun_dir)
     row.camera_sun_angle = _angle(cam_eci, sun_dir)
 
     # knowledge error: rotation A_est A_true^T, split about / across the camera boresight
     theta = quat_error_rotvec_nb(fs.q_est, q)
-    about = theta @ cam
+    about = dot3_nb(theta, cam)
     cross = theta - about * cam
-    row.knowledge_error = np.sqrt(theta @ theta)
+    row.knowledge_error = np.sqrt(dot3_nb(theta, theta))
     row.knowledge_about = abs(about)
-    row.knowledge_cross = np.sqrt(cross @ cross)
+    row.knowledge_cross = np.sqrt(dot3_nb(cross, cross))
 
     row.knowledge_error_peak = hold[0].knowledge_error
     row.pointing_error_peak = hold[0].pointing_error if k >= 0 else np.nan
@@ -320,11 +320,11 @@ def log_row_nb(row, state, truth, sensors, so, fs, cmd, mission, hold):
         row.pointing_error = np.nan
         row.attitude_error = np.nan
         row.target_visible = 0.0
-    h_body = truth.params.inertia @ w
+    h_body = matvec3_nb(truth.params.inertia, w)
     for j in range(nw):
         for i in range(3):
             h_body[i] += truth.params.wheel_axes[i, j] * h[j]
-    row.h_body = np.sqrt(h_body @ h_body)
+    row.h_body = np.sqrt(dot3_nb(h_body, h_body))
     hmax = 0.0
     for j in range(MAX_WHEELS):
         row.h_wheel[j] = h[j] if j < nw else np.nan

@@ -63,7 +63,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-from ..attitude import quat_to_dcm_nb
+from ..attitude import cross3_nb, matvec3_nb, matvec_nb, quat_to_dcm_nb
 from ..control.detumble import bang_bang_bdot_nb, bdot_dipole_nb, detumble_dipole_nb
 from ..control.momentum import clip_dipole_nb, desat_dipole_cross_nb, desat_dipole_paper_nb, wheel_torque_command_nb
 from ..control.tracking import tracking_torque_nb
@@ -324,7 +324,7 @@ def _estimate(fs, fp, onboard, q_meas, r_meas, src, mode, b_body):
     plus its magnetorquer dipole crossed with the measured field.
     """
     dt = fp.dt
-    torque = fs.torque_cmd + fp.dipole_on_fraction * np.cross(fs.dipole_cmd, b_body)
+    torque = fs.torque_cmd + fp.dipole_on_fraction * cross3_nb(fs.dipole_cmd, b_body)
     fs.rate_age += dt
     use_mekf = fp.estimator == Estimator.MEKF and mode != Mode.DETUMBLE and mode != Mode.SAFE_HOLD
     measured = src == Source.TRIAD or src == Source.QUEST
@@ -499,7 +499,7 @@ def flight_software_tick_nb(so, fs, fp, onboard, cmd) -> int:
     # --- mode logic ----------------------------------------------------------------------------
     scheduled = scheduled_target_nb(t, fp.target_start)
     if mode == Mode.DETUMBLE or mode == Mode.SAFE_HOLD:
-        h_body = onboard.inertia @ w_est + onboard.wheel_axes @ h_wheels
+        h_body = matvec3_nb(onboard.inertia, w_est) + matvec_nb(onboard.wheel_axes, h_wheels)
         if (fs.estimate_valid and w_norm < fp.detumble_exit_rate and scheduled >= 0
                 and _norm3(h_body) < fp.detumble_exit_momentum):
             fs.hold += dt
@@ -579,7 +579,7 @@ def flight_software_tick_nb(so, fs, fp, onboard, cmd) -> int:
             tau = wheel_torque_command_nb(torque, w_est, h_wheels, onboard.wheel_axes, onboard.wheel_axes_pinv)
             for j in range(nw):
                 cmd.wheel_torque[j] = tau[j]
-        h_body = onboard.wheel_axes @ h_wheels
+        h_body = matvec_nb(onboard.wheel_axes, h_wheels)
         if fp.desaturation == Desaturation.CROSS_PRODUCT:
             fs.dipole_demand[:] = desat_dipole_cross_nb(h_body, b_body, fp.desaturation_gain)
         elif fp.desaturation == Desaturation.PAPER:
