@@ -10,7 +10,7 @@ import pytest
 from gnbverify.config.errors import ConfigError
 from gnbverify.config.scenario import load_scenario_file
 from gnbverify.config.sweep import Dispersion, numeric_paths, resolve_path
-from gnbverify.execution.plan import case_count, draw, draw_streams, expand, make_case
+from gnbverify.execution.plan import case_count, case_spec, draw, draw_streams, expand, make_case
 from gnbverify.execution.scenarios import apply_values, load_scenarios, value_at
 
 BASE = """\
@@ -212,3 +212,36 @@ def test_an_invalid_gridded_dispersion_parameter_is_reported_at_its_grid_value(t
         make_case(src, 4, "quick")  # grid point 1: sigma 0.3 m
     assert exc.value.line == 10 and "grid value 1 of sweep.monte_carlo.dispersions.1.sigma" in exc.value.message
     assert "'0.3 m' is not a mass" in exc.value.message
+
+
+def test_a_sweep_over_a_mode_s_truth_step_keeps_the_other_modes_steps(tmp_path):
+    """``steps.truth_by_mode.MODE`` is a sweep path: a grid sets that mode's step, the modes the
+    scenario already lists keep theirs (the default 0.1 s while detumbling), and the built model
+    integrates at the swept step in that mode."""
+    from gnbverify.simulation.build import build_case, built_parameters
+    from gnbverify.simulation.modes import Mode
+
+    assert resolve_path("steps.truth_by_mode.track").kind == "time"
+    with pytest.raises(ValueError, match=r"has no key 'trak' \(did you mean 'track'\?\)"):
+        resolve_path("steps.truth_by_mode.trak")
+    d = write(tmp_path, "sweep:\n  grid:\n    steps.truth_by_mode.track: [0.25 s, 1 s]\n")
+    src = load_scenarios([d])["s1"]
+    for index, step in enumerate((0.25, 1.0)):
+        spec, sc = make_case(src, index, "quick")
+        assert sc.steps.truth_by_mode == {"detumble": 0.1, "track": step}
+        case = build_case(sc, spec.seed)
+        assert case.truth.dt[Mode.TRACK] == step and case.truth.dt[Mode.DETUMBLE] == 0.1
+        assert case.truth.dt[Mode.ACQUIRE] == sc.steps.truth
+        assert built_parameters(case)["steps.truth_by_mode.track"] == step
+
+
+def test_a_draw_about_a_mapping_key_the_scenario_does_not_set_needs_its_own_centre(tmp_path):
+    mc = ("sweep:\n  monte_carlo:\n    cases: {quick: 2, full: 2}\n    dispersions:\n"
+          "      - {path: steps.truth_by_mode.track, distribution: uniform, %s}\n")
+    src = load_scenarios([write(tmp_path, mc % "half_width: 0.1 s")])["s1"]
+    with pytest.raises(ConfigError, match="no nominal value to draw about") as err:
+        make_case(src, 0, "quick")
+    assert err.value.field == "sweep.monte_carlo.dispersions"
+    src = load_scenarios([write(tmp_path, mc % "{low: 0.2 s, high: 0.5 s}".strip("{}"), name="s.yaml")])["s1"]
+    spec = case_spec(src, 0, "quick")  # the draw (the case itself: a step that divides the period or an error)
+    assert 0.2 <= spec.drawn["steps.truth_by_mode.track"] <= 0.5

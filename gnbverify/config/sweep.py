@@ -170,7 +170,7 @@ def resolve_path(path: str, root: type[BaseModel] | None = None) -> FieldSpec:
     """Resolve a dotted scenario path to its :class:`FieldSpec`; ``ValueError`` names the bad part.
 
     Integer parts index tuples of sub-models (``targets.0.ra``) or vector components
-    (``initial.rate.2``).
+    (``initial.rate.2``); a part after a mapping field is its key (``steps.truth_by_mode.track``).
     """
     if root is None:
         from .scenario import Scenario
@@ -191,6 +191,12 @@ def resolve_path(path: str, root: type[BaseModel] | None = None) -> FieldSpec:
             meta = fields[part].metadata
             if meta and typing.get_origin(current) is not typing.Annotated:
                 current = typing.Annotated[(current, *meta)]
+        elif typing.get_origin(current) is dict:
+            key_type, current = typing.get_args(current)
+            keys = typing.get_args(key_type) if typing.get_origin(key_type) is Literal else ()
+            if keys and part not in keys:
+                raise ValueError(f"'{path}': '{'.'.join(done)}' has no key '{part}'{suggest(part, keys)} "
+                                 f"(its keys: {', '.join(keys)})")
         elif typing.get_origin(current) is tuple:
             args = typing.get_args(current)
             if not part.isdigit():

@@ -161,7 +161,16 @@ def case_spec(source: ScenarioSource, index: int, profile: str, seed: int | None
         dispersions = dispersions_at(source, grid)
     except ConfigError as exc:
         raise _case_error(exc, source, index, g, k, grid) from None
-    drawn = {d.path: draw(d, value_at(sc, d.path), rng) for d in dispersions}
+    drawn = {}
+    for d in dispersions:
+        nominal = value_at(sc, d.path)
+        if nominal is None:  # a mapping's key the scenario does not list (steps.truth_by_mode.track)
+            if (d.distribution == "normal" and d.mean is None) or d.half_width is not None:
+                raise ConfigError(f"dispersion of '{d.path}': the scenario does not set it, so there is no nominal "
+                                  "value to draw about; give the dispersion a mean (normal) or low and high (uniform)",
+                                  file=source.file, item_id=sc.id, field="sweep.monte_carlo.dispersions")
+            nominal = float("nan")  # a scalar field: the draw takes only its shape
+        drawn[d.path] = draw(d, nominal, rng)
     return CaseSpec(sc.id, index, g, k, sim_seed, scenario_seed, grid, drawn, source.variant,
                     dict(source.overrides))
 

@@ -85,16 +85,49 @@ def load_scenarios(dirs: Iterable[str | Path]) -> dict[str, ScenarioSource]:
 
 
 def _leaf(scenario: Scenario, parts: list[str]) -> tuple[int, object]:
-    """Number of path parts that name the field itself (the rest index its components), and its value."""
+    """Number of path parts that name the field itself (the rest index its components), and its
+    value (None for a key a mapping field does not list)."""
     obj: object = scenario
     for n, part in enumerate(parts):
         if isinstance(obj, BaseModel):
             obj = getattr(obj, part)
         elif isinstance(obj, tuple) and obj and isinstance(obj[0], BaseModel):
             obj = obj[int(part)]
+        elif isinstance(obj, dict):
+            obj = obj.get(part)
         else:
             return n, obj
     return len(parts), obj
+
+
+def _mapping_prefixes(scenario: Scenario, parts: list[str]) -> list[tuple[list[str], dict]]:
+    """The mapping fields a path passes through: (their path parts, their validated value)."""
+    out: list[tuple[list[str], dict]] = []
+    obj: object = scenario
+    for n, part in enumerate(parts):
+        if isinstance(obj, dict):
+            out.append((parts[:n], obj))
+            obj = obj.get(part)
+        elif isinstance(obj, BaseModel):
+            obj = getattr(obj, part, None)
+        elif isinstance(obj, tuple) and obj and isinstance(obj[0], BaseModel) and part.isdigit():
+            obj = obj[int(part)]
+        else:
+            break
+    return out
+
+
+def _seed_mappings(raw: dict, source: ScenarioSource, path: str) -> None:
+    """Before a key of a mapping field is written into the YAML, write the mapping's validated
+    entries where the YAML does not list it: ``steps.truth_by_mode.track`` then keeps the default
+    ``detumble`` entry instead of replacing the whole mapping."""
+    for prefix, mapping in _mapping_prefixes(source.scenario, path.split(".")):
+        node: object = raw
+        for part in prefix:
+            node = node.get(part) if isinstance(node, dict) else None
+        if node is None:
+            kind = resolve_path(".".join(prefix + [next(iter(mapping))])).kind if mapping else "dimensionless"
+            _set(raw, prefix, {k: _as_yaml(v, kind) for k, v in mapping.items()}, source, path)
 
 
 def _as_yaml(value: object, kind: str) -> object:
@@ -135,6 +168,8 @@ def apply_values(source: ScenarioSource, numeric: Mapping[str, object], raw_valu
     component replaced. Raises :class:`ConfigError` (file, id, field) if the result is invalid.
     """
     raw = copy.deepcopy(source.raw)
+    for path in [*numeric, *raw_values]:
+        _seed_mappings(raw, source, path)
     for path, value in numeric.items():
         parts = path.split(".")
         n, current = _leaf(source.scenario, parts)
@@ -157,6 +192,8 @@ def override_source(source: ScenarioSource, values: Mapping[str, object], *, sce
     a mean, ``uniform`` with a half width) is then about the new value."""
     raw = copy.deepcopy(source.raw)
     raw["id"] = scenario_id
+    for path in values:
+        _seed_mappings(raw, source, path)
     for path, value in values.items():
         _set(raw, path.split("."), copy.deepcopy(value), source, path)
     scenario = validate(Scenario, raw, file=source.file, node=source.node, item_id=scenario_id, base_loc=source.loc)
@@ -165,9 +202,11 @@ def override_source(source: ScenarioSource, values: Mapping[str, object], *, sce
 
 def value_at(scenario: Scenario, path: str) -> object:
     """The SI value at a scenario path (vectors as tuples; the epoch as seconds since J2000 UTC,
-    :func:`gnbverify.config.sweep.epoch_seconds`)."""
+    :func:`gnbverify.config.sweep.epoch_seconds`); None for a key a mapping field does not list."""
     parts = path.split(".")
     n, current = _leaf(scenario, parts)
+    if current is None:
+        return None
     for part in parts[n:]:
         current = current[int(part)]
     if isinstance(current, dt.datetime):

@@ -464,6 +464,8 @@ def built_parameters(case: CaseModel) -> dict[str, object]:
         # the step of the modes without their own (steps.truth_by_mode)
         "steps.truth": next((float(case.truth.dt[m]) for m in Mode if m.name.lower() not in
                              case.scenario.steps.truth_by_mode), case.scenario.steps.truth),
+        **{f"steps.truth_by_mode.{mode}": float(case.truth.dt[Mode[mode.upper()]])
+           for mode in case.scenario.steps.truth_by_mode},
         "steps.flight_software": fsw.dt,
         "steps.log": fsw.dt * case.log_every,
         # Sun sensors: the kernel's tangents, pixel pitch and noise, inverted (SunSensorParams)
