@@ -8,16 +8,19 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from ..attitude import cross3_nb, matvec_nb
+from ..attitude import cross3_nb
 
 
 @njit(cache=True)
 def clip_dipole_nb(m: np.ndarray, m_max: float) -> np.ndarray:
     """Scale a dipole command so that no magnetorquer axis exceeds ``m_max`` (keeps its direction)."""
     peak = max(abs(m[0]), abs(m[1]), abs(m[2]))
+    out = m.copy()
     if peak > m_max:
-        return m * (m_max / peak)
-    return m.copy()
+        k = m_max / peak
+        for i in range(3):
+            out[i] *= k
+    return out
 
 
 @njit(cache=True)
@@ -30,8 +33,18 @@ def wheel_torque_command_nb(
     N x 3 pseudo-inverse A*. The wheels then exert ``-A h'`` on the body, which with the
     gyroscopic term of Euler's equations leaves exactly ``L`` (see the paper's proof).
     """
-    h_body = matvec_nb(axes_body, h_wheels)
-    return -matvec_nb(axes_pinv, torque_cmd_body + cross3_nb(omega_body, h_body))
+    h = np.zeros(3)  # A h, the wheels' momentum in body axes
+    for i in range(3):
+        for j in range(h_wheels.shape[0]):
+            h[i] += axes_body[i, j] * h_wheels[j]
+    # L + omega x (A h), then -A* of it
+    lx = torque_cmd_body[0] + omega_body[1] * h[2] - omega_body[2] * h[1]
+    ly = torque_cmd_body[1] + omega_body[2] * h[0] - omega_body[0] * h[2]
+    lz = torque_cmd_body[2] + omega_body[0] * h[1] - omega_body[1] * h[0]
+    out = np.empty(axes_pinv.shape[0])
+    for j in range(axes_pinv.shape[0]):
+        out[j] = -(axes_pinv[j, 0] * lx + axes_pinv[j, 1] * ly + axes_pinv[j, 2] * lz)
+    return out
 
 
 @njit(cache=True)
@@ -63,6 +76,11 @@ def desat_dipole_cross_nb(h_body: np.ndarray, b_body: np.ndarray, gain: float) -
     at the rate ``k`` [1/s].
     """
     b2 = b_body[0] ** 2 + b_body[1] ** 2 + b_body[2] ** 2
+    out = np.zeros(3)
     if b2 == 0.0:
-        return np.zeros(3)
-    return gain * cross3_nb(h_body, b_body) / b2
+        return out
+    k = gain / b2
+    out[0] = k * (h_body[1] * b_body[2] - h_body[2] * b_body[1])
+    out[1] = k * (h_body[2] * b_body[0] - h_body[0] * b_body[2])
+    out[2] = k * (h_body[0] * b_body[1] - h_body[1] * b_body[0])
+    return out

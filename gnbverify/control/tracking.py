@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from ..attitude import cross3_nb, matvec3_nb, quat_conjugate_nb, quat_multiply_nb, quat_to_dcm_nb
+from ..attitude import quat_conjugate_nb, quat_multiply_nb, quat_to_dcm_into_nb, quat_to_dcm_nb
 
 
 def gains_for(natural_frequency: float, damping: float, inertia: float) -> tuple[float, float]:
@@ -53,16 +53,36 @@ def tracking_torque_nb(
     loop keeps its designed bandwidth. Zero gives the paper's law exactly.
     """
     dq = quat_multiply_nb(q, quat_conjugate_nb(q_d))  # A(dq) = A(q) A(q_d)^T = A_e
-    a_e = quat_to_dcm_nb(dq)
-    w_d_body = matvec3_nb(a_e, omega_d)
-    w_e = omega_body - w_d_body
-    vee = 4.0 * dq[3] * dq[:3]
+    a_e = np.empty((3, 3))
+    quat_to_dcm_into_nb(dq, a_e)
+    # componentwise from here: the closed loop calls this at every tick
+    w_d = np.empty(3)  # A_e omega_d
+    acc_d = np.empty(3)  # A_e omega_d'
+    for i in range(3):
+        w_d[i] = a_e[i, 0] * omega_d[0] + a_e[i, 1] * omega_d[1] + a_e[i, 2] * omega_d[2]
+        acc_d[i] = a_e[i, 0] * omega_d_dot[0] + a_e[i, 1] * omega_d_dot[1] + a_e[i, 2] * omega_d_dot[2]
+    ex, ey, ez = omega_body[0] - w_d[0], omega_body[1] - w_d[1], omega_body[2] - w_d[2]
+    scale = 4.0 * dq[3]
     if max_slew_rate > 0.0:
-        vn = np.sqrt(vee[0] ** 2 + vee[1] ** 2 + vee[2] ** 2)
+        vn = abs(scale) * np.sqrt(dq[0] ** 2 + dq[1] ** 2 + dq[2] ** 2)
         if k_a * vn > k_omega * max_slew_rate:
-            vee = vee * (k_omega * max_slew_rate / (k_a * vn))
-    feedforward = matvec3_nb(inertia, matvec3_nb(a_e, omega_d_dot) - cross3_nb(w_e, w_d_body))
-    return -k_omega * w_e + cross3_nb(omega_body, matvec3_nb(inertia, omega_body)) + feedforward - k_a * vee
+            scale *= k_omega * max_slew_rate / (k_a * vn)
+    # the bracket of the feed-forward term, A_e omega_d' - omega_e x (A_e omega_d)
+    fx = acc_d[0] - (ey * w_d[2] - ez * w_d[1])
+    fy = acc_d[1] - (ez * w_d[0] - ex * w_d[2])
+    fz = acc_d[2] - (ex * w_d[1] - ey * w_d[0])
+    wx, wy, wz = omega_body[0], omega_body[1], omega_body[2]
+    jw = np.empty(3)
+    out = np.empty(3)
+    for i in range(3):
+        jw[i] = inertia[i, 0] * wx + inertia[i, 1] * wy + inertia[i, 2] * wz
+    for i in range(3):
+        out[i] = inertia[i, 0] * fx + inertia[i, 1] * fy + inertia[i, 2] * fz
+    gx, gy, gz = wy * jw[2] - wz * jw[1], wz * jw[0] - wx * jw[2], wx * jw[1] - wy * jw[0]  # omega x J omega
+    out[0] += -k_omega * ex + gx - k_a * scale * dq[0]
+    out[1] += -k_omega * ey + gy - k_a * scale * dq[1]
+    out[2] += -k_omega * ez + gz - k_a * scale * dq[2]
+    return out
 
 
 def lyapunov(q: np.ndarray, omega_body: np.ndarray, q_d: np.ndarray, inertia: np.ndarray, k_a: float) -> float:

@@ -317,14 +317,19 @@ def boresight_error_nb(q: np.ndarray, boresight_body: np.ndarray, target_eci: np
 
 
 @njit(cache=True)
-def _estimate(fs, fp, onboard, q_meas, r_meas, src, mode, b_body):
-    """Update the attitude and rate estimate from this tick's determination (module doc).
+def _known_torque(fs, fp, b_body):
+    """The torque the software knows it applied over the last tick [N m]: the commanded control
+    torque plus its magnetorquer dipole (time-averaged over the duty cycle) crossed with the
+    measured field."""
+    return fs.torque_cmd + fp.dipole_on_fraction * cross3_nb(fs.dipole_cmd, b_body)
 
-    The torque the software knows it applied over the last tick is the commanded control torque
-    plus its magnetorquer dipole crossed with the measured field.
-    """
+
+@njit(cache=True)
+def _estimate(fs, fp, onboard, q_meas, r_meas, src, mode, b_body):
+    """Update the attitude and rate estimate from this tick's determination (module doc); where
+    it predicts (the MEKF, a propagated rate), with the torque it knows it applied
+    (:func:`_known_torque`)."""
     dt = fp.dt
-    torque = fs.torque_cmd + fp.dipole_on_fraction * cross3_nb(fs.dipole_cmd, b_body)
     fs.rate_age += dt
     use_mekf = fp.estimator == Estimator.MEKF and mode != Mode.DETUMBLE and mode != Mode.SAFE_HOLD
     measured = src == Source.TRIAD or src == Source.QUEST
@@ -341,6 +346,7 @@ def _estimate(fs, fp, onboard, q_meas, r_meas, src, mode, b_body):
                 fs.p_cov[3 + i, 3 + i] = (0.1 * np.pi / 180.0) ** 2
         else:
             psd = np.full(3, fp.mekf_torque_psd)
+            torque = _known_torque(fs, fp, b_body)
             q, w, p = mekf_predict_nb(fs.q_est.copy(), fs.omega_est.copy(), fs.p_cov.copy(), onboard.inertia,
                                       onboard.inertia_inv, torque, psd, dt, dt)
             fs.q_est[:] = q
@@ -388,8 +394,8 @@ def _estimate(fs, fp, onboard, q_meas, r_meas, src, mode, b_body):
             # and an explicit Euler step of the gyroscopic term is unstable at tens of deg/s)
             w = fs.omega_est.copy()
             w_dot = np.empty(3)
-            euler_rate_into_nb(w, np.zeros(0), onboard.inertia, onboard.inertia_inv, np.zeros((3, 0)), torque,
-                               np.zeros(0), w_dot)
+            euler_rate_into_nb(w, np.zeros(0), onboard.inertia, onboard.inertia_inv, np.zeros((3, 0)),
+                               _known_torque(fs, fp, b_body), np.zeros(0), w_dot)
             for i in range(3):
                 fs.omega_est[i] = w[i] + dt * w_dot[i]
     if src != Source.NONE:
