@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from gnbverify.attitude import dcm_to_quat_nb
+from gnbverify.attitude import cross3_nb, dcm_to_quat_nb
 
 MIN_SEPARATION_RAD = 1.0e-3
 """Smallest angle [rad] between the two vectors of a pair (or its supplement) that TRIAD and the
@@ -40,15 +40,6 @@ def _unit3_nb(v: np.ndarray, out: np.ndarray) -> bool:
 
 
 @njit(cache=True)
-def _cross_nb(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    out = np.empty(3)
-    out[0] = a[1] * b[2] - a[2] * b[1]
-    out[1] = a[2] * b[0] - a[0] * b[2]
-    out[2] = a[0] * b[1] - a[1] * b[0]
-    return out
-
-
-@njit(cache=True)
 def triad_nb(
     b1: np.ndarray, b2: np.ndarray, r1: np.ndarray, r2: np.ndarray, min_separation_rad: float = MIN_SEPARATION_RAD
 ) -> tuple[np.ndarray, bool]:
@@ -61,8 +52,8 @@ def triad_nb(
     u1, u2, s1, s2 = np.empty(3), np.empty(3), np.empty(3), np.empty(3)
     if not (_unit3_nb(b1, u1) and _unit3_nb(b2, u2) and _unit3_nb(r1, s1) and _unit3_nb(r2, s2)):
         return q, False
-    bx = _cross_nb(u1, u2)
-    rx = _cross_nb(s1, s2)
+    bx = cross3_nb(u1, u2)
+    rx = cross3_nb(s1, s2)
     nb = np.sqrt(bx[0] ** 2 + bx[1] ** 2 + bx[2] ** 2)
     nr = np.sqrt(rx[0] ** 2 + rx[1] ** 2 + rx[2] ** 2)
     smin = np.sin(min_separation_rad)
@@ -71,8 +62,8 @@ def triad_nb(
     for i in range(3):
         bx[i] /= nb
         rx[i] /= nr
-    b3 = _cross_nb(u1, bx)
-    r3 = _cross_nb(s1, rx)
+    b3 = cross3_nb(u1, bx)
+    r3 = cross3_nb(s1, rx)
     a = np.empty((3, 3))
     for i in range(3):
         for j in range(3):
