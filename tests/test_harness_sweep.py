@@ -245,3 +245,20 @@ def test_a_draw_about_a_mapping_key_the_scenario_does_not_set_needs_its_own_cent
     src = load_scenarios([write(tmp_path, mc % "{low: 0.2 s, high: 0.5 s}".strip("{}"), name="s.yaml")])["s1"]
     spec = case_spec(src, 0, "quick")  # the draw (the case itself: a step that divides the period or an error)
     assert 0.2 <= spec.drawn["steps.truth_by_mode.track"] <= 0.5
+
+
+@pytest.mark.parametrize(("grid", "path"), [
+    ("steps.truth_by_mode: [{track: 0.5 s}]", "steps.truth_by_mode.track"),
+    ("initial.rate: [[0 deg/s, 0 deg/s, 0 deg/s]]", "initial.rate.2"),
+    ("initial.rate.2: [0 deg/s]", "initial.rate"),
+])
+def test_a_grid_over_a_field_and_a_draw_inside_it_or_around_it_is_a_load_time_error(tmp_path, grid, path):
+    """The grid's value is written after the draw, so a grid of a whole mapping or vector would
+    silently replace a draw of its key or component (the case recorded a draw it never used)."""
+    sweep = (f"sweep:\n  grid:\n    {grid}\n  monte_carlo:\n    cases: {{quick: 1, full: 1}}\n    dispersions:\n"
+             f"      - {{path: {path}, distribution: normal, mean: 0.25 s, sigma: 0 s}}\n")
+    if path.startswith("initial"):
+        sweep = sweep.replace("0.25 s", "1 deg/s").replace("0 s}", "0 deg/s}")
+    with pytest.raises(ConfigError, match="parameter both gridded and dispersed") as err:
+        load_scenarios([write(tmp_path, sweep)])
+    assert err.value.field == "sweep" and path in err.value.message

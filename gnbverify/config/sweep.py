@@ -448,7 +448,11 @@ class SweepCfg(_Model):
     @model_validator(mode="after")
     def _disjoint(self):
         if self.monte_carlo is not None:
-            both = sorted(set(self.grid) & {d.path for d in self.monte_carlo.dispersions})
+            # a path and one inside it overlap too: the grid's value is written after the draw, so a
+            # grid of a whole vector or mapping would silently replace a draw of its component or key
+            both = sorted({g if g == d.path else f"{g} (grid) and {d.path} (dispersion)"
+                           for g in self.grid for d in self.monte_carlo.dispersions
+                           if g == d.path or d.path.startswith(g + ".") or g.startswith(d.path + ".")})
             if both:
                 raise ValueError(f"parameter both gridded and dispersed: {', '.join(both)}")
         points = 1
