@@ -241,7 +241,7 @@ def test_a_draw_about_a_mapping_key_the_scenario_does_not_set_needs_its_own_cent
     src = load_scenarios([write(tmp_path, mc % "half_width: 0.1 s")])["s1"]
     with pytest.raises(ConfigError, match="no nominal value to draw about") as err:
         make_case(src, 0, "quick")
-    assert err.value.field == "sweep.monte_carlo.dispersions"
+    assert err.value.field == "sweep.monte_carlo.dispersions.0" and err.value.line == 10  # the dispersion's item
     src = load_scenarios([write(tmp_path, mc % "{low: 0.2 s, high: 0.5 s}".strip("{}"), name="s.yaml")])["s1"]
     spec = case_spec(src, 0, "quick")  # the draw (the case itself: a step that divides the period or an error)
     assert 0.2 <= spec.drawn["steps.truth_by_mode.track"] <= 0.5

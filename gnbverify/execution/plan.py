@@ -162,13 +162,15 @@ def case_spec(source: ScenarioSource, index: int, profile: str, seed: int | None
     except ConfigError as exc:
         raise _case_error(exc, source, index, g, k, grid) from None
     drawn = {}
-    for d in dispersions:
+    for j, d in enumerate(dispersions):
         nominal = value_at(sc, d.path)
         if nominal is None:  # a mapping's key the scenario does not list (steps.truth_by_mode.track)
             if (d.distribution == "normal" and d.mean is None) or d.half_width is not None:
                 raise ConfigError(f"dispersion of '{d.path}': the scenario does not set it, so there is no nominal "
                                   "value to draw about; give the dispersion a mean (normal) or low and high (uniform)",
-                                  file=source.file, item_id=sc.id, field="sweep.monte_carlo.dispersions")
+                                  file=source.file, line=line_of(source.node, source.loc + ("sweep", "monte_carlo",
+                                                                                           "dispersions", j)),
+                                  item_id=sc.id, field=f"sweep.monte_carlo.dispersions.{j}")
             nominal = float("nan")  # a scalar field: the draw takes only its shape
         drawn[d.path] = draw(d, nominal, rng)
     return CaseSpec(sc.id, index, g, k, sim_seed, scenario_seed, grid, drawn, source.variant,
