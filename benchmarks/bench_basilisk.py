@@ -13,6 +13,10 @@ same load; wall and CPU seconds.
   Timed twice: at Basilisk's steps (0.1 s truth in every mode, 1 s flight software: the
   equal-step comparison) and at ``--truth-step`` / ``--fsw-period`` (default: the scenario
   schema's default steps, i.e. what ``gnbverify run`` uses: 0.5 s, 0.1 s while detumbling).
+  Once more at Basilisk's steps with the truth models cut to Basilisk's (:data:`BSK_MODELS`: no
+  SRP force or torque, no Moon, no residual-dipole torque; J2, drag and the gravity-gradient and
+  drag torques kept), the like-for-like truth; the sensors, estimation, magnetorquers and the
+  geomagnetic field they need still run.
 * Basilisk: ``Spacecraft`` (GNB mass and inertia) with three ``BalancedWheels`` reaction wheels,
   ``GravityGradientEffector``, Earth point mass + J2 (degree-2 spherical harmonics), drag
   (``ExponentialAtmosphere`` + ``FacetDragDynamicEffector`` on the six faces), RK4 at 0.1 s;
@@ -59,6 +63,8 @@ ROOT = Path(__file__).resolve().parents[1]
 SCENARIO = ROOT / "scenarios" / "paper_track_alpha_circini.yaml"
 BSK_TRUTH_STEP = 0.1
 BSK_FSW_PERIOD = 1.0
+BSK_MODELS = {"srp": False, "moon": False, "srp_torque": False, "magnetic_torque": False}
+"""The truth models Basilisk's side has no counterpart for (``models:`` switched off for the like-for-like run)."""
 # Vallado table 8-4 band 600-700 km: the exponential model's base density and scale height,
 # referred to the surface for Basilisk's single-exponential model
 RHO_600KM = 1.454e-13
@@ -203,12 +209,15 @@ def main() -> None:
     args = ap.parse_args()
 
     base = load_scenario_file(SCENARIO)[0]
-    variants = {"gnbverify, equal steps": (BSK_TRUTH_STEP, BSK_FSW_PERIOD, {})}
+    variants = {"gnbverify, equal steps": (BSK_TRUTH_STEP, BSK_FSW_PERIOD, {}),
+                "gnbverify, equal steps and truth": (BSK_TRUTH_STEP, BSK_FSW_PERIOD, {})}
     if args.truth_step is None:
         variants["gnbverify, default steps"] = (default.truth, args.fsw_period, dict(default.truth_by_mode))
     else:
         variants["gnbverify, chosen steps"] = (args.truth_step, args.fsw_period, {})
     scenarios = {name: _steps(base, *st) for name, st in variants.items()}
+    scenarios["gnbverify, equal steps and truth"] = scenarios["gnbverify, equal steps and truth"].model_copy(
+        update={"models": base.models.model_copy(update=BSK_MODELS)})
     duration = base.duration
     print(f"{base.id}: {duration:.0f} s simulated; {platform.processor() or platform.machine()}, "
           f"{os.cpu_count()} CPUs, load average at start {os.getloadavg()[0]:.2f}")
@@ -229,12 +238,12 @@ def main() -> None:
     med = {name: np.median(np.array([[b[0], r[0], r[1]] for b, r in t]), axis=0) for name, t in times.items()}
     rate_bsk, cpu_bsk = duration / med["basilisk"][1], med["basilisk"][2]
     print(f"medians of {args.repeats}, one core ('x Basilisk': wall-time ratio; 'CPU x': CPU-time ratio):")
-    print(f"{'':<26} {'truth s':>8} {'fsw s':>6} {'build s':>8} {'run s':>7} {'run CPU s':>9} {'sim s / wall s':>15} "
+    print(f"{'':<34} {'truth s':>8} {'fsw s':>6} {'build s':>8} {'run s':>7} {'run CPU s':>9} {'sim s / wall s':>15} "
           f"{'x Basilisk':>11} {'CPU x':>6}")
     for name, (b, r, c) in med.items():
         rate = duration / r
         truth = f"{steps[name][0]:g}" + ("*" if variants.get(name, (0, 0, {}))[2] else "")
-        print(f"{name:<26} {truth:>8} {steps[name][1]:>6.3g} {b:>8.2f} {r:>7.2f} {c:>9.2f} {rate:>15,.0f} "
+        print(f"{name:<34} {truth:>8} {steps[name][1]:>6.3g} {b:>8.2f} {r:>7.2f} {c:>9.2f} {rate:>15,.0f} "
               f"{rate / rate_bsk:>11.1f} {cpu_bsk / c:>6.1f}")
     if any(v[2] for v in variants.values()):
         print("* and " + ", ".join(f"{m} {h:g} s" for m, h in default.truth_by_mode.items()) + " (steps.truth_by_mode)")
