@@ -103,17 +103,10 @@ def _leaf(scenario: Scenario, parts: list[str]) -> tuple[int, object]:
 def _mapping_prefixes(scenario: Scenario, parts: list[str]) -> list[tuple[list[str], dict]]:
     """The mapping fields a path passes through: (their path parts, their validated value)."""
     out: list[tuple[list[str], dict]] = []
-    obj: object = scenario
-    for n, part in enumerate(parts):
-        if isinstance(obj, dict):
+    for n in range(1, len(parts)):
+        named, obj = _leaf(scenario, parts[:n])
+        if named == n and isinstance(obj, dict):
             out.append((parts[:n], obj))
-            obj = obj.get(part)
-        elif isinstance(obj, BaseModel):
-            obj = getattr(obj, part, None)
-        elif isinstance(obj, tuple) and obj and isinstance(obj[0], BaseModel) and part.isdigit():
-            obj = obj[int(part)]
-        else:
-            break
     return out
 
 
