@@ -44,6 +44,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.integrate import cumulative_trapezoid
 
 from ..orbit.propagate import propagate
 from .truth import I_R, I_V, TruthModel
@@ -84,13 +85,6 @@ class MomentumBudget:
         return self.removable_Nms >= self.accumulated_Nms and self.peak_wheel_Nms < self.h_max_Nms
 
 
-def _trapezoid_cumulative(t: np.ndarray, y: np.ndarray) -> np.ndarray:
-    """``int_0^t y dt`` at every sample (trapezoid rule), first axis time."""
-    out = np.zeros_like(y)
-    out[1:] = np.cumsum(0.5 * (y[1:] + y[:-1]) * np.diff(t)[:, None], axis=0)
-    return out
-
-
 LAWS = ("cross_product", "paper", "off")
 """The flight software's desaturation laws (``flight_software.desaturation``)."""
 
@@ -122,7 +116,7 @@ def orbit_momentum_budget(truth: TruthModel, r0_eci: np.ndarray, v0_eci: np.ndar
             torques[name][k] = getattr(d, f"l_{name}_body")
         b_body[k] = d.b_body
     total = sum(torques.values())
-    h = _trapezoid_cumulative(t, total)
+    h = cumulative_trapezoid(total, t, axis=0, initial=0.0)  # int_0^t of the total torque
     delta = h[-1]
     accumulated = float(np.linalg.norm(delta))
     sc = truth.spacecraft
