@@ -262,3 +262,19 @@ def test_a_grid_over_a_field_and_a_draw_inside_it_or_around_it_is_a_load_time_er
     with pytest.raises(ConfigError, match="parameter both gridded and dispersed") as err:
         load_scenarios([write(tmp_path, sweep)])
     assert err.value.field == "sweep" and path in err.value.message
+
+
+def test_a_mode_step_grid_runs_from_the_cli_and_the_case_reads_its_step_back(tmp_path):
+    """End to end: ``gnbverify simulate --case 1`` of a grid over ``steps.truth_by_mode.track``
+    builds the second grid value, and the case's record reads it back beside the kept default."""
+    import json
+
+    from gnbverify.cli import main
+
+    d = write(tmp_path, "sweep:\n  grid:\n    steps.truth_by_mode.track: [0.25 s, 1 s]\n")
+    out = tmp_path / "out"
+    assert main(["simulate", str(d / "s.yaml"), "--case", "1", "--out", str(out), "--quiet"]) == 0
+    built = json.loads((out / "case.json").read_text())["parameters_built"]
+    assert built["steps.truth_by_mode.track"] == 1.0 and built["steps.truth_by_mode.detumble"] == 0.1
+    (d / "s.yaml").write_text((d / "s.yaml").read_text().replace("truth_by_mode.track", "truth_by_mode.trak"))
+    assert main(["simulate", str(d / "s.yaml"), "--out", str(out), "--quiet"]) == 2
