@@ -295,6 +295,28 @@ def test_sunlit_earth_search_agrees_with_brute_force():
     assert sunlit_earth_in_cone_nb(*ALPHA_CIR, R_ORBIT * ALPHA_CIR, ALPHA_CIR, 0.4, 100e3) == NO_EARTH_IN_CONE
 
 
+@settings(max_examples=400)
+@given(unit_vectors(), unit_vectors(), st.floats(300e3, 2000e3), st.floats(5.0, 40.0), st.floats(0.0, 1.2),
+       st.floats(-1.0, 0.99))
+def test_the_search_stopped_above_a_level_tells_the_same_as_the_full_search(up, sun, altitude, half_deg, depth,
+                                                                             level):
+    """``stop_above`` only shortens the search: whether the result exceeds the level is the full
+    search's answer, and a stopped search returns a lower bound of the full result above the level."""
+    r = (R_EARTH + altitude) * up
+    half = half_deg * DEG
+    rho = np.arcsin((R_EARTH + 100e3) / np.linalg.norm(r))
+    beta = depth * (rho + half)  # from the nadir to just past the limb plus the cone
+    f = np.cross(up, sun if abs(up @ sun) < 0.99 else np.array([1.0, 0.0, 0.0]) if abs(up[0]) < 0.9 else np.array(
+        [0.0, 1.0, 0.0]))
+    f /= np.linalg.norm(f)
+    b = -np.cos(beta) * up + np.sin(beta) * f
+    full = sunlit_earth_in_cone_nb(*b, r, AU_M * sun, half, 100e3)
+    stopped = sunlit_earth_in_cone_nb(*b, r, AU_M * sun, half, 100e3, level)
+    assert (stopped > level) == (full > level)
+    if stopped != full:
+        assert level < stopped <= full
+
+
 @settings(max_examples=300)
 @given(unit_vectors(), unit_vectors(), unit_vectors(), st.floats(300e3, 2000e3))
 def test_old_parameters_reproduce_the_single_limb_test_and_the_split_never_blinds_more(b, up, sun, altitude):

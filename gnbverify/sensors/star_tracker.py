@@ -349,7 +349,7 @@ def _unit_normal_nb(x: float, y: float, z: float) -> tuple[float, float, float]:
 
 @njit(cache=True)
 def sunlit_earth_in_cone_nb(bx: float, by: float, bz: float, r_eci: np.ndarray, sun_dir: np.ndarray,
-                            half_angle: float, height: float) -> float:
+                            half_angle: float, height: float, stop_above: float = np.inf) -> float:
     """Largest ``g . s`` over the points of the sphere of radius ``R_E + height`` that the spacecraft
     at ``r_eci`` sees within ``half_angle`` of the unit direction ``b``; ``g`` the point's unit
     geocentric vector, ``s`` the unit Sun direction (``sun_dir``, any length; its parallax, below
@@ -367,6 +367,11 @@ def sunlit_earth_in_cone_nb(bx: float, by: float, bz: float, r_eci: np.ndarray, 
     a parabolic refinement of the best sample. Against a dense brute-force search over 150 random
     geometries it is within 2e-3 in ``g . s`` (0.12 deg of solar elevation at the terminator;
     ``tests/test_sensors_star_tracker.py`` checks 2.5e-3).
+
+    Every candidate (the arc's maximum, an edge sample) is a lower bound of the result, since the
+    refinement only raises the best sample; so with ``stop_above`` the search returns the first
+    candidate above it (a lower bound, still above ``stop_above``), and whether the result exceeds
+    ``stop_above`` is exactly as without it.
     """
     r1 = R_EARTH + height
     rn = np.sqrt(r_eci[0] ** 2 + r_eci[1] ** 2 + r_eci[2] ** 2)
@@ -411,34 +416,53 @@ def sunlit_earth_in_cone_nb(bx: float, by: float, bz: float, r_eci: np.ndarray, 
             best = sin_rho * sr + cos_rho * np.sqrt(s1 * s1 + s2 * s2)
         else:
             best = sin_rho * sr + cos_rho * (c_star * s1 + np.sqrt(1.0 - c_star * c_star) * s2)
-    # (b) the cone's edge over the disc, sampled
+        if best > stop_above:
+            return best
+    # (b) the cone's edge over the disc, sampled; NaN where the edge misses the disc. Kept of the
+    # samples: the first, the previous, the best and its neighbours (for the refinement)
     f1x, f1y, f1z = _unit_normal_nb(bx, by, bz)
     f2x, f2y, f2z = by * f1z - bz * f1y, bz * f1x - bx * f1z, bx * f1y - by * f1x
-    vals = np.empty(_N_EDGE)
     c, s = 1.0, 0.0
     c_rr = rn * rn - r1 * r1
     k_best = -1
+    v_first = v_prev = v_best = vm = vp = np.nan
     for k in range(_N_EDGE):
         ux = cos_h * bx + sin_h * (c * f1x + s * f2x)
         uy = cos_h * by + sin_h * (c * f1y + s * f2y)
         uz = cos_h * bz + sin_h * (c * f1z + s * f2z)
         ru = r_eci[0] * ux + r_eci[1] * uy + r_eci[2] * uz
         disc = ru * ru - c_rr
-        vals[k] = np.nan
+        v = np.nan
         if ru < 0.0 and disc >= 0.0:
             t = -ru - np.sqrt(disc)
             v = ((r_eci[0] + t * ux) * sx + (r_eci[1] + t * uy) * sy + (r_eci[2] + t * uz) * sz) / r1
-            vals[k] = v
-            if v > best:
-                best = v
-                k_best = k
+        if k == k_best + 1:
+            vp = v
+        if v > best:
+            best = v
+            if best > stop_above:
+                return best
+            k_best, v_best, vm = k, v, v_prev
+        if k == 0:
+            v_first = v
+        v_prev = v
         c, s = c * _COS_EDGE_STEP - s * _SIN_EDGE_STEP, s * _COS_EDGE_STEP + c * _SIN_EDGE_STEP
     if k_best >= 0:
-        vm, vp = vals[(k_best - 1) % _N_EDGE], vals[(k_best + 1) % _N_EDGE]
-        curv = 2.0 * vals[k_best] - vm - vp
+        if k_best == 0:
+            vm = v_prev  # the last sample, the first one's neighbour round the edge
+        if k_best == _N_EDGE - 1:
+            vp = v_first
+        curv = 2.0 * v_best - vm - vp
         if not (np.isnan(vm) or np.isnan(vp)) and curv > 0.0:
-            best = min(vals[k_best] + (vp - vm) ** 2 / (8.0 * curv), 1.0)
+            best = min(v_best + (vp - vm) ** 2 / (8.0 * curv), 1.0)
     return best
+
+
+@njit(cache=True)
+def _cos_of_limit_nb(limit: float) -> float:
+    """``cos(limit)`` for an angular limit [rad], so that ``angle < limit`` reads ``cos(angle) >
+    _cos_of_limit_nb(limit)`` for an angle in [0, pi] without an arccos; -2 (always) past pi."""
+    return np.cos(limit) if limit <= np.pi else -2.0
 
 
 @njit(cache=True)
@@ -455,12 +479,11 @@ def earth_blinds_nb(bx: float, by: float, bz: float, r_eci: np.ndarray, sun_dir:
     """
     rn = np.sqrt(r_eci[0] ** 2 + r_eci[1] ** 2 + r_eci[2] ** 2)
     cos_nadir = -(bx * r_eci[0] + by * r_eci[1] + bz * r_eci[2]) / rn
-    angle_nadir = np.arccos(min(max(cos_nadir, -1.0), 1.0))
-    if angle_nadir < np.arcsin(min((R_EARTH + dark_limb_height) / rn, 1.0)) + dark_earth_exclusion:
+    if cos_nadir > _cos_of_limit_nb(np.arcsin(min((R_EARTH + dark_limb_height) / rn, 1.0)) + dark_earth_exclusion):
         return True
     q = R_EARTH / (R_EARTH + atmosphere_height)
     lit = -np.sqrt(max(1.0 - q * q, 0.0))
-    return sunlit_earth_in_cone_nb(bx, by, bz, r_eci, sun_dir, earth_exclusion, atmosphere_height) > lit
+    return sunlit_earth_in_cone_nb(bx, by, bz, r_eci, sun_dir, earth_exclusion, atmosphere_height, lit) > lit
 
 
 @njit(cache=True)
@@ -486,9 +509,9 @@ def sun_earth_status_batch_nb(boresight_eci: np.ndarray, r_eci: np.ndarray, sun_
     of position, Sun direction and illumination, into ``out`` ``(m, n)``.
 
     The same arithmetic in the same order, with what depends on the sample alone (the norms, the
-    dark-Earth and Earth-in-cone limits) computed once per sample rather than once per boresight;
-    only the boresights that have some of the Earth's sphere in their cone reach the sunlit-Earth
-    search (:func:`sunlit_earth_in_cone_nb`)."""
+    cosines of the dark-Earth and Earth-in-cone limits) computed once per sample rather than once
+    per boresight; only the boresights that have some of the Earth's sphere in their cone reach the
+    sunlit-Earth search (:func:`sunlit_earth_in_cone_nb`, stopped at the first sunlit candidate)."""
     cos_sun = np.cos(ex.sun_exclusion)
     q = R_EARTH / (R_EARTH + ex.atmosphere_height)
     lit = -np.sqrt(max(1.0 - q * q, 0.0))
@@ -499,23 +522,24 @@ def sun_earth_status_batch_nb(boresight_eci: np.ndarray, r_eci: np.ndarray, sun_
         sunlit = illumination[k] > 0.0
         sn = np.sqrt(s[0] ** 2 + s[1] ** 2 + s[2] ** 2)
         rn = np.sqrt(r[0] ** 2 + r[1] ** 2 + r[2] ** 2)
-        dark_limit = np.arcsin(min((R_EARTH + ex.dark_limb_height) / rn, 1.0)) + ex.dark_earth_exclusion
+        cos_dark = _cos_of_limit_nb(np.arcsin(min((R_EARTH + ex.dark_limb_height) / rn, 1.0))
+                                    + ex.dark_earth_exclusion)
         inside = rn <= r1
         hx, hy, hz = r[0] / rn, r[1] / rn, r[2] / rn
-        cone_limit = np.arcsin(r1 / rn) + ex.earth_exclusion
+        cos_cone = _cos_of_limit_nb(np.arcsin(min(r1 / rn, 1.0)) + ex.earth_exclusion)
         for i in range(boresight_eci.shape[0]):
             bx, by, bz = boresight_eci[i, 0], boresight_eci[i, 1], boresight_eci[i, 2]
             if sunlit and (bx * s[0] + by * s[1] + bz * s[2]) / sn > cos_sun:
                 out[i, k] = TrackerStatus.SUN
                 continue
             cos_nadir = -(bx * r[0] + by * r[1] + bz * r[2]) / rn
-            if np.arccos(min(max(cos_nadir, -1.0), 1.0)) < dark_limit or inside:
+            if cos_nadir > cos_dark or inside:
                 out[i, k] = TrackerStatus.EARTH
                 continue
             cos_beta = -(bx * hx + by * hy + bz * hz)
-            if np.arccos(min(max(cos_beta, -1.0), 1.0)) >= cone_limit:
+            if cos_beta <= cos_cone:
                 out[i, k] = TrackerStatus.OK  # no point of the sphere in the cone
-            elif sunlit_earth_in_cone_nb(bx, by, bz, r, s, ex.earth_exclusion, ex.atmosphere_height) > lit:
+            elif sunlit_earth_in_cone_nb(bx, by, bz, r, s, ex.earth_exclusion, ex.atmosphere_height, lit) > lit:
                 out[i, k] = TrackerStatus.EARTH
             else:
                 out[i, k] = TrackerStatus.OK
