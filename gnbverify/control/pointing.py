@@ -218,11 +218,11 @@ def sun_earth_avoiding_quaternion(
         el = state_to_elements(r_eci, v_eci)
         fraction = span / (2.0 * np.pi * np.sqrt(el.a**3 / MU_EARTH))
     samples = orbit_samples(r_eci, v_eci, n_orbit, fraction)
-    clear = tracker_sun_earth_status(st_eci, samples, sun_eci, ex) == TrackerStatus.OK
     if camera_sun_exclusion is not None:
         seen = target_observable(target_eci, samples, sun_eci, camera_sun_exclusion, earth_limb_margin)
         if seen.any():
-            clear = clear[:, seen]
+            samples = samples[seen]
+    clear = tracker_sun_earth_status(st_eci, samples, sun_eci, ex) == TrackerStatus.OK
     width = int(round(roll_margin / (2.0 * np.pi / n_roll)))
     clear_margin = clear.copy()
     for j in range(1, width + 1):
