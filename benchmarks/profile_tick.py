@@ -6,6 +6,8 @@ Run: ``python benchmarks/profile_tick.py [SCENARIO_ID/INDEX | PAPER_SCENARIO]`` 
 state, sensor record, flight-software state (before the tick) and commands are recorded; each part
 is then timed alone over the recorded ticks in a compiled loop (no Python per tick), best of three:
 
+* ``truth at tick``: :func:`~gnbverify.simulation.sensing.truth_at_tick_nb` (the true attitude
+  matrix, Sun, Moon, illumination and field, once per tick for the sensors, observer and log);
 * ``sense``: :func:`~gnbverify.simulation.sensing.sense_nb` (every sensor on the true state);
 * ``flight software``: :func:`~gnbverify.simulation.flight_software.flight_software_tick_nb` on
   the recorded sensor records, from the power-on state (the same sequence of ticks);
@@ -37,31 +39,38 @@ from gnbverify.simulation import closed_loop as cl
 from gnbverify.simulation.build import build_case
 from gnbverify.simulation.flight_software import COMMANDS, flight_software_tick_nb, initial_state
 from gnbverify.simulation.run import run_case
-from gnbverify.simulation.sensing import SENSOR_OUTPUTS, sense_nb
+from gnbverify.simulation.sensing import SENSOR_OUTPUTS, TRUTH_AT_TICK, sense_nb, truth_at_tick_nb
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
 @njit
-def _record(state, truth, sensors, noise, fsw, mission, log, n, states, senses, cmds, fss):
+def _record(state, truth, sensors, noise, fsw, mission, log, n, states, at_ticks, senses, cmds, fss):
     fs = fsw.state[0]
     cmd = fsw.commands[0]
     for k in range(n):
         t = k * truth.dt_fsw
         states[k, :] = state
-        sense_nb(t, k, state, truth, sensors, noise, cmd, senses[k])
+        truth_at_tick_nb(t, state, truth, at_ticks[k])
+        sense_nb(t, k, state, at_ticks[k], truth, sensors, noise, cmd, senses[k])
         fss[k] = fs
         flight_software_tick_nb(senses[k], fs, fsw.params, fsw.onboard, cmd)
         cmds[k] = cmd
-        cl.observe_nb(t, state, truth, sensors, fs, cmd, mission, log.peaks, log.hold)
+        cl.observe_nb(t, state, at_ticks[k], truth, sensors, fs, cmd, mission, log.peaks, log.hold)
         integrate_nb(state, t, truth.dt[fs.mode], truth.n_sub[fs.mode], cmd, truth.flags, truth.params, truth.eph,
                      truth.atm)
 
 
 @njit
-def _sense(states, truth, sensors, noise, cmds, out, n):
+def _truth_at_tick(states, truth, out, n):
     for k in range(n):
-        sense_nb(k * truth.dt_fsw, k, states[k], truth, sensors, noise, cmds[max(k - 1, 0)], out[0])
+        truth_at_tick_nb(k * truth.dt_fsw, states[k], truth, out[0])
+
+
+@njit
+def _sense(states, at_ticks, truth, sensors, noise, cmds, out, n):
+    for k in range(n):
+        sense_nb(k * truth.dt_fsw, k, states[k], at_ticks[k], truth, sensors, noise, cmds[max(k - 1, 0)], out[0])
 
 
 @njit
@@ -73,9 +82,10 @@ def _flight_software(senses, fsw, n):
 
 
 @njit
-def _observer(states, truth, sensors, fss, cmds, mission, log, n):
+def _observer(states, at_ticks, truth, sensors, fss, cmds, mission, log, n):
     for k in range(n):
-        cl.observe_nb(k * truth.dt_fsw, states[k], truth, sensors, fss[k], cmds[k], mission, log.peaks, log.hold)
+        cl.observe_nb(k * truth.dt_fsw, states[k], at_ticks[k], truth, sensors, fss[k], cmds[k], mission, log.peaks,
+                      log.hold)
 
 
 @njit
@@ -89,10 +99,10 @@ def _truth(states, truth, cmds, fss, n):
 
 
 @njit
-def _log_rows(rows, states, truth, sensors, senses, fss, cmds, mission, log, n, every):
+def _log_rows(rows, states, at_ticks, truth, sensors, senses, fss, cmds, mission, log, n, every):
     j = 0
     for k in range(0, n, every):
-        cl.log_row_nb(rows[j], states[k], truth, sensors, senses[k], fss[k], cmds[k], mission, log.hold)
+        cl.log_row_nb(rows[j], states[k], at_ticks[k], truth, sensors, senses[k], fss[k], cmds[k], mission, log.hold)
         j += 1
 
 
@@ -119,19 +129,22 @@ def main() -> None:
                       case.log_every, cl.new_peaks(), np.zeros(1, dtype=cl.HOLD))
 
     states = np.zeros((n, case.state0.shape[0]))
+    at_ticks = np.zeros(n, dtype=TRUTH_AT_TICK)
     senses = np.zeros(n, dtype=SENSOR_OUTPUTS)
     cmds = np.zeros(n, dtype=COMMANDS)
     fss = np.zeros(n, dtype=initial_state(case.initial_mode, 0).dtype)
     _record(case.state0.copy(), case.truth, case.sensors, case.noise, software(), case.mission, log(), n, states,
-            senses, cmds, fss)
+            at_ticks, senses, cmds, fss)
     out, rows, lg = np.zeros(1, dtype=SENSOR_OUTPUTS), np.zeros(n, dtype=cl.LOG_ROW), log()
+    at_tick = np.zeros(1, dtype=TRUTH_AT_TICK)
     parts = {
-        "sense": lambda: _sense(states, case.truth, case.sensors, case.noise, cmds, out, n),
+        "truth at tick": lambda: _truth_at_tick(states, case.truth, at_tick, n),
+        "sense": lambda: _sense(states, at_ticks, case.truth, case.sensors, case.noise, cmds, out, n),
         "flight software": lambda: _flight_software(senses, software(), n),
-        "observer": lambda: _observer(states, case.truth, case.sensors, fss, cmds, case.mission, lg, n),
+        "observer": lambda: _observer(states, at_ticks, case.truth, case.sensors, fss, cmds, case.mission, lg, n),
         "truth": lambda: _truth(states, case.truth, cmds, fss, n),
-        "log rows": lambda: _log_rows(rows, states, case.truth, case.sensors, senses, fss, cmds, case.mission, lg, n,
-                                      case.log_every),
+        "log rows": lambda: _log_rows(rows, states, at_ticks, case.truth, case.sensors, senses, fss, cmds, case.mission,
+                                      lg, n, case.log_every),
         "whole loop": lambda: run_case(case),
     }
     stats = os.environ.get("NUMBA_NRT_STATS") == "1"

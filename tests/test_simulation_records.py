@@ -27,7 +27,7 @@ from gnbverify.simulation.build import build_case, built_parameters
 from gnbverify.simulation.modes import MODES, REASON_TEXT, Mode, Reason
 from gnbverify.simulation.result import column_si_scale
 from gnbverify.simulation.run import simulate
-from gnbverify.simulation.sensing import SENSOR_OUTPUTS, SensorNoise, sense_nb
+from gnbverify.simulation.sensing import SENSOR_OUTPUTS, TRUTH_AT_TICK, SensorNoise, sense_nb, truth_at_tick_nb
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = ROOT / "gnbverify"
@@ -139,10 +139,12 @@ def test_tachometers_read_the_rotor_rate_relative_to_the_body(short_case):
     out = np.zeros(1, dtype=SENSOR_OUTPUTS)[0]
     noise = SensorNoise(*(x[:1] for x in case.noise))
     cmd = np.zeros(1, dtype=fsw.COMMANDS)[0]
-    sense_nb(0.0, 0, state, case.truth, case.sensors, noise, cmd, out)
+    at_tick = np.zeros(1, dtype=TRUTH_AT_TICK)[0]
+    truth_at_tick_nb(0.0, state, case.truth, at_tick)
+    sense_nb(0.0, 0, state, at_tick, case.truth, case.sensors, noise, cmd, out)
     np.testing.assert_allclose(out["wheel_speed"][:3], 0.0, atol=1e-12)
     state[I_H : I_H + 3] += i_w * np.array([100.0, -50.0, 10.0])
-    sense_nb(0.0, 0, state, case.truth, case.sensors, noise, cmd, out)
+    sense_nb(0.0, 0, state, at_tick, case.truth, case.sensors, noise, cmd, out)
     np.testing.assert_allclose(out["wheel_speed"][:3], [100.0, -50.0, 10.0], rtol=1e-12)
 
 

@@ -32,14 +32,12 @@ from ..attitude import dot3_nb, matvec3_nb, quat_error_angle_nb, quat_error_rotv
 from ..constants import R_EARTH
 from ..dynamics.truth import (DIAGNOSTICS, I_H, I_Q, I_R, I_W, MAX_WHEELS, diagnostics_nb, integrate_nb,
                               true_dipole_into_nb)
-from ..environment.tables import sun_eci_into_nb
 from ..estimation.sources import Source
-from ..orbit.accelerations import SHADOW_SHIFT, illumination_nb
 from ..sensors.star_tracker import TrackerStatus
 from .flight_software import FswParams, Onboard, flight_software_tick_nb, scheduled_target_nb
 from .modes import Mode
 from .result import SI_PER_UNIT
-from .sensing import SENSOR_OUTPUTS, SensorModels, SensorNoise, Truth, sense_nb, unit_from_to_nb
+from .sensing import SENSOR_OUTPUTS, TRUTH_AT_TICK, SensorModels, SensorNoise, Truth, sense_nb, truth_at_tick_nb
 
 XYZ = ("x", "y", "z")
 QUAT = ("1", "2", "3", "4")
@@ -216,9 +214,11 @@ def target_visible_nb(r_eci, sun_dir, target_eci, q_desired, st_boresight_body, 
 
 
 @njit(cache=True)
-def observe_nb(t, state, truth, sensors, fs, cmd, mission, peaks, hold):
+def observe_nb(t, state, at_tick, truth, sensors, fs, cmd, mission, peaks, hold):
     """Update the running extremes of the tick's mode (:data:`PEAKS`) and the log's peak hold
-    (:data:`HOLD`) from the true state and the flight software's commands at time ``t``."""
+    (:data:`HOLD`) from the true state, its environment ``at_tick``
+    (:data:`~gnbverify.simulation.sensing.TRUTH_AT_TICK`) and the flight software's commands at
+    time ``t``."""
     p = peaks[fs.mode]
     p.ticks += 1
     nw = truth.params.n_wheels
@@ -229,8 +229,8 @@ def observe_nb(t, state, truth, sensors, fs, cmd, mission, peaks, hold):
     for i in range(3):
         p.dipole_demand = max(p.dipole_demand, abs(fs.dipole_demand[i]))
         p.dipole = max(p.dipole, min(abs(cmd.dipole[i]), m_max))
-    q = state[I_Q : I_Q + 4].copy()
-    a = quat_to_dcm_nb(q)
+    q = state[I_Q : I_Q + 4]
+    a = at_tick.a_body_eci
     k = scheduled_target_nb(t, mission.target_start)
     if k >= 0:
         e = _angle(matvec3_nb(a.T, mission.camera_boresight_body), mission.target_eci[k])
@@ -239,33 +239,28 @@ def observe_nb(t, state, truth, sensors, fs, cmd, mission, peaks, hold):
     ke = quat_error_angle_nb(fs.q_est, q)
     p.knowledge_error = max(p.knowledge_error, ke)
     hold[0].knowledge_error = max(hold[0].knowledge_error, ke)
-    r = state[I_R : I_R + 3].copy()
-    sun_eci = np.empty(3)
-    sun_eci_into_nb(truth.eph, t, sun_eci)
-    sun_dir = unit_from_to_nb(r, sun_eci)
-    st_angle = _angle(matvec3_nb(a.T, sensors.star_tracker.boresight_body), sun_dir)
+    st_angle = _angle(matvec3_nb(a.T, sensors.star_tracker.boresight_body), at_tick.sun_dir)
     p.st_sun_angle = min(p.st_sun_angle, st_angle)
-    if st_angle < p.st_sun_angle_sunlit and illumination_nb(r, sun_eci, (truth.flags >> SHADOW_SHIFT) & 3) > 0.0:
+    if st_angle < p.st_sun_angle_sunlit and at_tick.illumination > 0.0:
         p.st_sun_angle_sunlit = st_angle
 
 
 @njit(cache=True)
-def log_row_nb(row, state, truth, sensors, so, fs, cmd, mission, hold):
-    """Fill the :data:`LOG_ROW` record ``row`` at the sensor record's time (the observer's view)."""
+def log_row_nb(row, state, at_tick, truth, sensors, so, fs, cmd, mission, hold):
+    """Fill the :data:`LOG_ROW` record ``row`` at the sensor record's time (the observer's view;
+    ``at_tick`` the state's environment, :data:`~gnbverify.simulation.sensing.TRUTH_AT_TICK`)."""
     t = so.t
     nw = truth.params.n_wheels
     diags = np.zeros(1, dtype=DIAGNOSTICS)
     tau = np.empty(nw)
     m = np.empty(3)
     diagnostics_nb(t, state, cmd, truth.dt[fs.mode], truth.flags, truth.params, truth.eph, truth.atm, diags, tau, m)
-    r = state[I_R : I_R + 3].copy()
-    q = state[I_Q : I_Q + 4].copy()
-    w = state[I_W : I_W + 3].copy()
-    h = state[I_H:].copy()
-    sun_eci = np.empty(3)
-    sun_eci_into_nb(truth.eph, t, sun_eci)
-    sun_dir = unit_from_to_nb(r, sun_eci)
-    illumination = illumination_nb(r, sun_eci, (truth.flags >> SHADOW_SHIFT) & 3)
+    r = state[I_R : I_R + 3]
+    q = state[I_Q : I_Q + 4]
+    w = state[I_W : I_W + 3]
+    h = state[I_H:]
+    sun_dir = at_tick.sun_dir
+    illumination = at_tick.illumination
 
     k = scheduled_target_nb(t, mission.target_start)
     row.t = t
@@ -293,7 +288,7 @@ def log_row_nb(row, state, truth, sensors, so, fs, cmd, mission, hold):
 
     cam = mission.camera_boresight_body
     st_boresight = sensors.star_tracker.boresight_body
-    a = quat_to_dcm_nb(q)
+    a = at_tick.a_body_eci
     cam_eci = matvec3_nb(a.T, cam)
     row.st_sun_angle = _angle(matvec3_nb(a.T, st_boresight), sun_dir)
     row.camera_sun_angle = _angle(cam_eci, sun_dir)
@@ -349,10 +344,12 @@ def run_closed_loop_nb(state, truth, sensors, noise, fsw, mission, log, k0, k1):
     # the sensor record is taken out of its array at every use: a record does not keep the array
     # numba made for it alive
     sensed = np.zeros(1, dtype=SENSOR_OUTPUTS)
+    at_tick = np.zeros(1, dtype=TRUTH_AT_TICK)
     dt_fsw = truth.dt_fsw
     for k in range(k0, k1):
         t = k * dt_fsw
-        sense_nb(t, k, state, truth, sensors, noise, cmd, sensed[0])
+        truth_at_tick_nb(t, state, truth, at_tick[0])
+        sense_nb(t, k, state, at_tick[0], truth, sensors, noise, cmd, sensed[0])
         previous = fs.mode
         reason = flight_software_tick_nb(sensed[0], fs, fsw.params, fsw.onboard, cmd)
         if reason >= 0:
@@ -363,9 +360,10 @@ def run_closed_loop_nb(state, truth, sensors, noise, fsw, mission, log, k0, k1):
                 ev.to_mode = fs.mode
                 ev.reason = reason
             counts.events += 1
-        observe_nb(t, state, truth, sensors, fs, cmd, mission, log.peaks, log.hold)
+        observe_nb(t, state, at_tick[0], truth, sensors, fs, cmd, mission, log.peaks, log.hold)
         if k % log.every == 0 and counts.rows < log.rows.shape[0]:
-            log_row_nb(log.rows[counts.rows], state, truth, sensors, sensed[0], fs, cmd, mission, log.hold)
+            log_row_nb(log.rows[counts.rows], state, at_tick[0], truth, sensors, sensed[0], fs, cmd, mission,
+                       log.hold)
             counts.rows += 1
         # the truth step of the mode the tick left the software in (it changes only here, at a tick)
         integrate_nb(state, t, truth.dt[fs.mode], truth.n_sub[fs.mode], cmd, truth.flags, truth.params, truth.eph,

@@ -28,7 +28,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-from ..attitude import quat_to_dcm_nb
+from ..attitude import quat_to_dcm_into_nb
 from ..dynamics.truth import I_H, I_Q, I_R, I_V, I_W, MAX_WHEELS, field_eci_nb, true_dipole_into_nb
 from ..environment.tables import Ephemeris, earth_velocity_eci_into_nb, moon_eci_into_nb, sun_eci_into_nb
 from ..orbit.accelerations import SHADOW_SHIFT, illumination_nb
@@ -96,6 +96,23 @@ class SensorNoise(NamedTuple):
     star_tracker: np.ndarray
 
 
+TRUTH_AT_TICK = np.dtype([
+    ("a_body_eci", np.float64, (3, 3)),
+    ("sun_eci", np.float64, 3),
+    ("sun_dir", np.float64, 3),
+    ("moon_dir", np.float64, 3),
+    ("illumination", np.float64),
+    ("b_eci", np.float64, 3),
+    ("v_obs_eci", np.float64, 3),
+], align=True)
+"""The truth's environment at a tick, evaluated once (:func:`truth_at_tick_nb`) for every reader
+of it on the truth side (the sensors, the observer, the log): the true attitude matrix, the
+Earth-to-Sun vector [m], the unit Sun and Moon directions from the spacecraft, the visible solar
+fraction, the true field [T] and the observer's velocity relative to the solar-system barycentre
+[m/s] (the Earth's plus the orbital; for aberration). ECI (J2000) axes. It never reaches the flight
+software."""
+
+
 @njit(cache=True)
 def unit_from_to_nb(origin: np.ndarray, target: np.ndarray) -> np.ndarray:
     """``(target - origin) / |target - origin|``."""
@@ -104,30 +121,45 @@ def unit_from_to_nb(origin: np.ndarray, target: np.ndarray) -> np.ndarray:
 
 
 @njit(cache=True)
-def sense_nb(t: float, k: int, state: np.ndarray, truth: Truth, sensors: SensorModels, noise: SensorNoise,
-             cmd: np.void, out: np.void) -> None:
-    """Sample every sensor at tick ``k`` (time ``t``) on the true ``state`` into the
-    :data:`SENSOR_OUTPUTS` record ``out`` (module docstring). The magnetometer samples while the
-    torquers are off when they are duty-cycled (``cmd.dipole_on_fraction < 1``, the commands
-    held from the last tick); otherwise it sees their field."""
-    r = state[I_R : I_R + 3].copy()
-    v = state[I_V : I_V + 3].copy()
-    omega = state[I_W : I_W + 3].copy()
-    a = quat_to_dcm_nb(state[I_Q : I_Q + 4])
+def _unit_from_to_into_nb(origin: np.ndarray, target: np.ndarray, out: np.ndarray) -> None:
+    """:func:`unit_from_to_nb` into ``out``, with the same arithmetic."""
+    dx, dy, dz = target[0] - origin[0], target[1] - origin[1], target[2] - origin[2]
+    n = np.sqrt(dx * dx + dy * dy + dz * dz)
+    out[0], out[1], out[2] = dx / n, dy / n, dz / n
+
+
+@njit(cache=True)
+def truth_at_tick_nb(t: float, state: np.ndarray, truth: Truth, out: np.void) -> None:
+    """Fill the :data:`TRUTH_AT_TICK` record ``out`` at time ``t`` from the true ``state``."""
+    r = state[I_R : I_R + 3]
+    quat_to_dcm_into_nb(state[I_Q : I_Q + 4], out.a_body_eci)
     eph = truth.eph
-    v_obs = np.empty(3)
-    earth_velocity_eci_into_nb(eph, t, v_obs)
+    earth_velocity_eci_into_nb(eph, t, out.v_obs_eci)
     for i in range(3):
-        v_obs[i] += v[i]
-    sun_eci = np.empty(3)
+        out.v_obs_eci[i] += state[I_V + i]
     moon_eci = np.empty(3)
-    sun_eci_into_nb(eph, t, sun_eci)
+    sun_eci_into_nb(eph, t, out.sun_eci)
     moon_eci_into_nb(eph, t, moon_eci)
-    sun_dir = unit_from_to_nb(r, sun_eci)
-    moon_dir = unit_from_to_nb(r, moon_eci)
-    illumination = illumination_nb(r, sun_eci, (truth.flags >> SHADOW_SHIFT) & 3)
-    b_eci = np.empty(3)
-    field_eci_nb(t, r, truth.params, eph, b_eci)
+    _unit_from_to_into_nb(r, out.sun_eci, out.sun_dir)
+    _unit_from_to_into_nb(r, moon_eci, out.moon_dir)
+    out.illumination = illumination_nb(r, out.sun_eci, (truth.flags >> SHADOW_SHIFT) & 3)
+    field_eci_nb(t, r, truth.params, eph, out.b_eci)
+
+
+@njit(cache=True)
+def sense_nb(t: float, k: int, state: np.ndarray, at_tick: np.void, truth: Truth, sensors: SensorModels,
+             noise: SensorNoise, cmd: np.void, out: np.void) -> None:
+    """Sample every sensor at tick ``k`` (time ``t``) on the true ``state`` and its environment
+    ``at_tick`` (:data:`TRUTH_AT_TICK`, :func:`truth_at_tick_nb`) into the :data:`SENSOR_OUTPUTS`
+    record ``out`` (module docstring). The magnetometer samples while the torquers are off when
+    they are duty-cycled (``cmd.dipole_on_fraction < 1``, the commands held from the last tick);
+    otherwise it sees their field."""
+    r = state[I_R : I_R + 3]
+    v = state[I_V : I_V + 3]
+    omega = state[I_W : I_W + 3]
+    a = at_tick.a_body_eci
+    sun_dir = at_tick.sun_dir
+    illumination = at_tick.illumination
 
     out.t = t
     n_faces = sensors.sun.normals_body.shape[0]
@@ -138,11 +170,12 @@ def sense_nb(t: float, k: int, state: np.ndarray, truth: Truth, sensors: SensorM
     torquers = np.zeros(3)
     if cmd.dipole_on_fraction >= 1.0:
         true_dipole_into_nb(cmd.dipole, truth.params, torquers)
-    magnetometer_measure_nb(a, b_eci, torquers, sensors.magnetometer, noise.magnetometer[k], out.mag_body)
+    magnetometer_measure_nb(a, at_tick.b_eci, torquers, sensors.magnetometer, noise.magnetometer[k], out.mag_body)
     m = noise.star_tracker.shape[1]
     st_eci = np.empty((m, 3))
-    status, n_st = star_tracker_vectors_nb(a, omega, r, sun_dir, moon_dir, illumination, t, sensors.star_tracker,
-                                           noise.star_tracker[k], out.st_body[:m], st_eci, out.st_id[:m], v_obs)
+    status, n_st = star_tracker_vectors_nb(a, omega, r, sun_dir, at_tick.moon_dir, illumination, t,
+                                           sensors.star_tracker, noise.star_tracker[k], out.st_body[:m], st_eci,
+                                           out.st_id[:m], at_tick.v_obs_eci)
     out.st_status = status
     out.st_count = n_st
     p = truth.params
