@@ -35,7 +35,7 @@ from gnbverify.execution.harness import load_configuration
 from gnbverify.execution.plan import make_case
 from gnbverify.simulation import closed_loop as cl
 from gnbverify.simulation.build import build_case
-from gnbverify.simulation.flight_software import COMMANDS, flight_software_tick_nb, initial_state
+from gnbverify.simulation.flight_software import COMMANDS, flight_software_tick_nb, initial_state, new_work
 from gnbverify.simulation.run import run_case
 from gnbverify.simulation.sensing import SENSOR_OUTPUTS, sense_nb
 
@@ -46,12 +46,13 @@ ROOT = Path(__file__).resolve().parents[1]
 def _record(state, truth, sensors, noise, fsw, mission, log, n, states, senses, cmds, fss):
     fs = fsw.state[0]
     cmd = fsw.commands[0]
+    work = fsw.work[0]
     for k in range(n):
         t = k * truth.dt_fsw
         states[k, :] = state
         sense_nb(t, k, state, truth, sensors, noise, cmd, senses[k])
         fss[k] = fs
-        flight_software_tick_nb(senses[k], fs, fsw.params, fsw.onboard, cmd)
+        flight_software_tick_nb(senses[k], fs, fsw.params, fsw.onboard, cmd, work)
         cmds[k] = cmd
         cl.observe_nb(t, state, truth, sensors, fs, cmd, mission, log.peaks, log.hold)
         integrate_nb(state, t, truth.dt[fs.mode], truth.n_sub[fs.mode], cmd, truth.flags, truth.params, truth.eph,
@@ -68,8 +69,9 @@ def _sense(states, truth, sensors, noise, cmds, out, n):
 def _flight_software(senses, fsw, n):
     fs = fsw.state[0]
     cmd = fsw.commands[0]
+    work = fsw.work[0]
     for k in range(n):
-        flight_software_tick_nb(senses[k], fs, fsw.params, fsw.onboard, cmd)
+        flight_software_tick_nb(senses[k], fs, fsw.params, fsw.onboard, cmd, work)
 
 
 @njit
@@ -112,7 +114,7 @@ def main() -> None:
 
     def software():
         return cl.FlightSoftware(case.fsw, case.onboard, initial_state(case.initial_mode, case.initial_target),
-                                 np.zeros(1, dtype=COMMANDS))
+                                 np.zeros(1, dtype=COMMANDS), new_work())
 
     def log():
         return cl.Log(np.zeros(n, dtype=cl.LOG_ROW), np.zeros(1000, dtype=cl.EVENT), np.zeros(1, dtype=cl.COUNTS),

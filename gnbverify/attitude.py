@@ -195,13 +195,20 @@ def quat_to_dcm_nb(q: np.ndarray) -> np.ndarray:
 
 
 @njit(cache=True)
-def quat_multiply_nb(p: np.ndarray, q: np.ndarray) -> np.ndarray:
-    """Compiled :func:`quat_multiply` (``p ⊗ q``, M&C eq. 2.82a) for one pair."""
-    out = np.empty(4)
+def quat_multiply_into_nb(p: np.ndarray, q: np.ndarray, out: np.ndarray) -> None:
+    """Compiled :func:`quat_multiply` (``p ⊗ q``, M&C eq. 2.82a) for one pair, into ``out``
+    (which must not alias ``p`` or ``q``)."""
     out[0] = p[3] * q[0] + q[3] * p[0] - (p[1] * q[2] - p[2] * q[1])
     out[1] = p[3] * q[1] + q[3] * p[1] - (p[2] * q[0] - p[0] * q[2])
     out[2] = p[3] * q[2] + q[3] * p[2] - (p[0] * q[1] - p[1] * q[0])
     out[3] = p[3] * q[3] - (p[0] * q[0] + p[1] * q[1] + p[2] * q[2])
+
+
+@njit(cache=True)
+def quat_multiply_nb(p: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """Compiled :func:`quat_multiply` (``p ⊗ q``, M&C eq. 2.82a) for one pair, a new quaternion."""
+    out = np.empty(4)
+    quat_multiply_into_nb(p, q, out)
     return out
 
 
@@ -214,10 +221,9 @@ def quat_conjugate_nb(q: np.ndarray) -> np.ndarray:
 
 
 @njit(cache=True)
-def dcm_to_quat_nb(a: np.ndarray) -> np.ndarray:
-    """Compiled :func:`dcm_to_quat` (Shepperd, M&C eqs. 2.134-2.135), ``q4 >= 0``."""
+def dcm_to_quat_into_nb(a: np.ndarray, q: np.ndarray) -> None:
+    """Compiled :func:`dcm_to_quat` (Shepperd, M&C eqs. 2.134-2.135), ``q4 >= 0``, into ``q``."""
     tr = a[0, 0] + a[1, 1] + a[2, 2]
-    q = np.empty(4)
     best = max(a[0, 0], a[1, 1], a[2, 2], tr)
     if best == tr:
         q[0], q[1], q[2], q[3] = a[1, 2] - a[2, 1], a[2, 0] - a[0, 2], a[0, 1] - a[1, 0], 1.0 + tr
@@ -230,7 +236,16 @@ def dcm_to_quat_nb(a: np.ndarray) -> np.ndarray:
     n = np.sqrt(q[0] ** 2 + q[1] ** 2 + q[2] ** 2 + q[3] ** 2)
     if q[3] < 0.0:
         n = -n
-    return q / n
+    for i in range(4):
+        q[i] /= n
+
+
+@njit(cache=True)
+def dcm_to_quat_nb(a: np.ndarray) -> np.ndarray:
+    """Compiled :func:`dcm_to_quat` (Shepperd, M&C eqs. 2.134-2.135), ``q4 >= 0``, a new quaternion."""
+    q = np.empty(4)
+    dcm_to_quat_into_nb(a, q)
+    return q
 
 
 @njit(cache=True)
@@ -281,25 +296,37 @@ def matvec3_t_into_nb(m: np.ndarray, v: np.ndarray, scale: float, out: np.ndarra
 
 
 @njit(cache=True)
-def matvec_nb(m: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """``m @ v`` for a small ``(r, c)`` matrix by loops, a new vector: numba's ``@`` calls BLAS,
-    which for a 3 x 3 product costs about six times the arithmetic."""
-    out = np.empty(m.shape[0])
+def matvec_into_nb(m: np.ndarray, v: np.ndarray, out: np.ndarray) -> None:
+    """``out = m @ v`` for a small ``(r, c)`` matrix by loops (``out`` must not alias ``v``):
+    numba's ``@`` calls BLAS, which for a 3 x 3 product costs about six times the arithmetic."""
     for k in range(m.shape[0]):
         s = 0.0
         for j in range(m.shape[1]):
             s += m[k, j] * v[j]
         out[k] = s
+
+
+@njit(cache=True)
+def matvec_nb(m: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """``m @ v`` for a small ``(r, c)`` matrix by loops, a new vector (:func:`matvec_into_nb`)."""
+    out = np.empty(m.shape[0])
+    matvec_into_nb(m, v, out)
     return out
+
+
+@njit(cache=True)
+def cross3_into_nb(a: np.ndarray, b: np.ndarray, out: np.ndarray) -> None:
+    """``out = a x b`` for two 3-vectors (``out`` must not alias ``a`` or ``b``)."""
+    out[0] = a[1] * b[2] - a[2] * b[1]
+    out[1] = a[2] * b[0] - a[0] * b[2]
+    out[2] = a[0] * b[1] - a[1] * b[0]
 
 
 @njit(cache=True)
 def cross3_nb(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """``a x b`` for two 3-vectors, a new vector (numba's ``np.cross`` costs three times this)."""
     out = np.empty(3)
-    out[0] = a[1] * b[2] - a[2] * b[1]
-    out[1] = a[2] * b[0] - a[0] * b[2]
-    out[2] = a[0] * b[1] - a[1] * b[0]
+    cross3_into_nb(a, b, out)
     return out
 
 

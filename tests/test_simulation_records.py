@@ -113,17 +113,19 @@ def test_every_dispersible_parameter_is_read_back_by_name(short_case, schedule):
 
 def test_flight_software_sees_only_the_sensor_record(short_case):
     """The tick's parameters are the sensor record, its own state and parameters, its onboard
-    models and its commands; none of their fields is a truth quantity."""
+    models, its commands and its scratch; none of their fields is a truth quantity."""
     assert list(inspect.signature(fsw.flight_software_tick_nb.py_func).parameters) == ["so", "fs", "fp", "onboard",
-                                                                                       "cmd"]
+                                                                                       "cmd", "work"]
     simulate(short_case)
     for sig in fsw.flight_software_tick_nb.signatures:
-        so, fs, fp, onboard, cmd = sig
+        so, fs, fp, onboard, cmd, work = sig
         assert so.dtype == SENSOR_OUTPUTS and fs.dtype == fsw.FSW_STATE and cmd.dtype == fsw.COMMANDS
+        assert work.dtype == fsw.FSW_WORK
         assert fp.instance_class is fsw.FswParams and onboard.instance_class is fsw.Onboard
     truth = {"q", "q_body_eci", "omega_body", "r_eci", "v_eci", "b_eci", "sun_dir_eci", "moon_dir_eci", "illumination",
              "h_wheels", "a_body_eci", "state"}
-    names = list(SENSOR_OUTPUTS.names) + list(fsw.FswParams._fields) + list(fsw.Onboard._fields)
+    names = (list(SENSOR_OUTPUTS.names) + list(fsw.FswParams._fields) + list(fsw.Onboard._fields)
+             + list(fsw.FSW_WORK.names))
     assert not [n for n in names if n in truth or "true" in n or "truth" in n]
 
 

@@ -18,7 +18,7 @@ response; pre-warping puts the discrete -3 dB point exactly at the requested cut
 hold would keep the step response but shift the magnitude at the cut-off when the cut-off is not
 far below the flight-software Nyquist frequency (0.5 Hz at 1 Hz), which is the relevant regime.
 
-Runtime (numba): :func:`lowpass_step_nb` is a direct-form-II-transposed biquad run per axis
+Runtime (numba): :func:`lowpass_step_into_nb` is a direct-form-II-transposed biquad run per axis
 with a state array ``(n_axes, 2)``; first-order sections are padded with zeros.
 """
 
@@ -66,20 +66,26 @@ def second_order_coefficients(cutoff_hz: float, damping: float, dt: float) -> tu
 
 
 @njit(cache=True)
-def lowpass_step_nb(b: np.ndarray, a: np.ndarray, state: np.ndarray, x: np.ndarray) -> np.ndarray:
-    """One sample of the biquad ``(b, a)`` on each axis of ``x`` (direct form II transposed).
+def lowpass_step_into_nb(b: np.ndarray, a: np.ndarray, state: np.ndarray, x: np.ndarray, y: np.ndarray) -> None:
+    """One sample of the biquad ``(b, a)`` on each axis of ``x`` (direct form II transposed), into ``y``.
 
     ``y = b0 x + z0;  z0 <- b1 x - a1 y + z1;  z1 <- b2 x - a2 y`` (``a[0] = 1``). ``state`` is
-    ``(n_axes, 2)`` and is updated in place; ``x`` must have ``n_axes`` entries (not checked);
-    returns ``y`` ``(n_axes,)``.
+    ``(n_axes, 2)`` and is updated in place; ``x`` and ``y`` must have ``n_axes`` entries (not
+    checked); ``y`` may be ``x``.
     """
-    n = x.shape[0]
-    y = np.empty(n)
-    for i in range(n):
-        yi = b[0] * x[i] + state[i, 0]
-        state[i, 0] = b[1] * x[i] - a[1] * yi + state[i, 1]
-        state[i, 1] = b[2] * x[i] - a[2] * yi
+    for i in range(x.shape[0]):
+        xi = x[i]
+        yi = b[0] * xi + state[i, 0]
+        state[i, 0] = b[1] * xi - a[1] * yi + state[i, 1]
+        state[i, 1] = b[2] * xi - a[2] * yi
         y[i] = yi
+
+
+@njit(cache=True)
+def lowpass_step_nb(b: np.ndarray, a: np.ndarray, state: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """:func:`lowpass_step_into_nb` returning ``y`` ``(n_axes,)``, a new array."""
+    y = np.empty(x.shape[0])
+    lowpass_step_into_nb(b, a, state, x, y)
     return y
 
 

@@ -167,6 +167,8 @@ class FlightSoftware(NamedTuple):
     """One-element :data:`~gnbverify.simulation.flight_software.FSW_STATE` array."""
     commands: np.ndarray
     """One-element :data:`~gnbverify.simulation.flight_software.COMMANDS` array."""
+    work: np.ndarray
+    """One-element :data:`~gnbverify.simulation.flight_software.FSW_WORK` array: the tick's scratch."""
 
 
 class Log(NamedTuple):
@@ -345,6 +347,7 @@ def run_closed_loop_nb(state, truth, sensors, noise, fsw, mission, log, k0, k1):
     """
     fs = fsw.state[0]
     cmd = fsw.commands[0]
+    work = fsw.work[0]
     counts = log.counts[0]
     # the sensor record is taken out of its array at every use: a record does not keep the array
     # numba made for it alive
@@ -354,7 +357,7 @@ def run_closed_loop_nb(state, truth, sensors, noise, fsw, mission, log, k0, k1):
         t = k * dt_fsw
         sense_nb(t, k, state, truth, sensors, noise, cmd, sensed[0])
         previous = fs.mode
-        reason = flight_software_tick_nb(sensed[0], fs, fsw.params, fsw.onboard, cmd)
+        reason = flight_software_tick_nb(sensed[0], fs, fsw.params, fsw.onboard, cmd, work)
         if reason >= 0:
             if counts.events < log.events.shape[0]:
                 ev = log.events[counts.events]

@@ -63,7 +63,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-from ..attitude import cross3_nb, matvec3_nb, matvec_nb, quat_to_dcm_nb
+from ..attitude import cross3_into_nb, matvec3_into_nb, matvec_into_nb, quat_to_dcm_nb
 from ..control.detumble import bang_bang_bdot_nb, bdot_dipole_nb, detumble_dipole_nb
 from ..control.momentum import clip_dipole_nb, desat_dipole_cross_nb, desat_dipole_paper_nb, wheel_torque_command_nb
 from ..control.tracking import tracking_torque_nb
@@ -79,7 +79,7 @@ from ..environment.tables import (
     vector_table_into_nb,
     vector_table_rate_into_nb,
 )
-from ..estimation.filters import lowpass_reset_nb, lowpass_step_nb
+from ..estimation.filters import lowpass_reset_nb, lowpass_step_into_nb
 from ..estimation.logic import determine_attitude_nb
 from ..estimation.mekf import mekf_predict_nb, mekf_update_nb
 from ..estimation.rates import rate_backward_quat_nb
@@ -89,7 +89,7 @@ from ..estimation.wahba import quest_covariance_nb
 from ..sensors.aberration import aberrate_into_nb
 from ..sensors.star_tracker import TrackerStatus
 from .modes import Mode, Reason
-from .sensing import unit_from_to_nb
+from .sensing import MAX_TRACKED, unit_from_to_into_nb
 
 
 class Desaturation(enum.IntEnum):
@@ -273,6 +273,33 @@ control waits for a first estimate, the target index (-1: none), the last comman
 [N m] and dipole [A m^2] (within the torquers' limit) with the control law's dipole demand before
 that limit (what the observer checks against the torquers), the MEKF state and covariance, the rate filter's state."""
 
+FSW_WORK = np.dtype([
+    ("r_onboard_eci", np.float64, 3),
+    ("v_onboard_eci", np.float64, 3),
+    ("sun_eci", np.float64, 3),
+    ("s_ref", np.float64, 3),
+    ("b_ref", np.float64, 3),
+    ("v_obs", np.float64, 3),
+    ("st_eci", np.float64, (MAX_TRACKED, 3)),
+    ("q_meas", np.float64, 4),
+    ("r_meas", np.float64, (3, 3)),
+    ("known_torque", np.float64, 3),
+    ("w_raw", np.float64, 3),
+    ("h_wheels_tach", np.float64, MAX_WHEELS),
+    ("b_unit", np.float64, 3),
+    ("b_dot", np.float64, 3),
+    ("b_dot_smooth", np.float64, 3),
+    ("j_omega", np.float64, 3),
+    ("h_body", np.float64, 3),
+    ("zero", np.float64, 3),
+], align=True)
+"""The flight software's scratch for one tick (:func:`new_work`), kept so that a tick allocates
+almost nothing on the heap: the onboard references (position, velocity, Sun, field, the
+catalogue stars aberrated for the observer), the determined quaternion and its covariance, the
+torque the software knows it applied, the raw differenced rate, the wheel momenta, the field
+direction and its derivatives, the body momentum and a zero vector. Nothing in it survives a
+tick: every field is written before it is read."""
+
 COMMANDS = ACTUATOR_COMMANDS
 """The actuator commands a tick writes, held until the next: the truth model's input record
 (:data:`gnbverify.dynamics.truth.ACTUATOR_COMMANDS`), which applies the hardware limits."""
@@ -289,6 +316,11 @@ def initial_state(initial_mode: Mode, target: int) -> np.ndarray:
     fs[0]["rate_age"] = np.inf
     fs[0]["rate_source"] = Source.NONE
     return fs
+
+
+def new_work() -> np.ndarray:
+    """A one-element :data:`FSW_WORK` array, created once per run."""
+    return np.zeros(1, dtype=FSW_WORK)
 
 
 @njit(cache=True)
@@ -317,18 +349,20 @@ def boresight_error_nb(q: np.ndarray, boresight_body: np.ndarray, target_eci: np
 
 
 @njit(cache=True)
-def _known_torque(fs, fp, b_body):
-    """The torque the software knows it applied over the last tick [N m]: the commanded control
-    torque plus its magnetorquer dipole (time-averaged over the duty cycle) crossed with the
-    measured field."""
-    return fs.torque_cmd + fp.dipole_on_fraction * cross3_nb(fs.dipole_cmd, b_body)
+def _known_torque_into(fs, fp, b_body, out):
+    """The torque the software knows it applied over the last tick [N m], into ``out``: the
+    commanded control torque plus its magnetorquer dipole (time-averaged over the duty cycle)
+    crossed with the measured field."""
+    cross3_into_nb(fs.dipole_cmd, b_body, out)
+    for i in range(3):
+        out[i] = fs.torque_cmd[i] + fp.dipole_on_fraction * out[i]
 
 
 @njit(cache=True)
-def _estimate(fs, fp, onboard, q_meas, r_meas, src, mode, b_body):
+def _estimate(fs, fp, onboard, q_meas, r_meas, src, mode, b_body, work):
     """Update the attitude and rate estimate from this tick's determination (module doc); where
     it predicts (the MEKF, a propagated rate), with the torque it knows it applied
-    (:func:`_known_torque`)."""
+    (:func:`_known_torque_into`, into ``work``)."""
     dt = fp.dt
     fs.rate_age += dt
     use_mekf = fp.estimator == Estimator.MEKF and mode != Mode.DETUMBLE and mode != Mode.SAFE_HOLD
@@ -346,7 +380,8 @@ def _estimate(fs, fp, onboard, q_meas, r_meas, src, mode, b_body):
                 fs.p_cov[3 + i, 3 + i] = (0.1 * np.pi / 180.0) ** 2
         else:
             psd = np.full(3, fp.mekf_torque_psd)
-            torque = _known_torque(fs, fp, b_body)
+            torque = work.known_torque
+            _known_torque_into(fs, fp, b_body, torque)
             q, w, p = mekf_predict_nb(fs.q_est.copy(), fs.omega_est.copy(), fs.p_cov.copy(), onboard.inertia,
                                       onboard.inertia_inv, torque, psd, dt, dt)
             fs.q_est[:] = q
@@ -373,7 +408,7 @@ def _estimate(fs, fp, onboard, q_meas, r_meas, src, mode, b_body):
                 lowpass_reset_nb(fp.filter_b, fp.filter_a, fs.filter_state, w_raw)
                 fs.omega_est[:] = w_raw
             elif fp.rate_filter:
-                fs.omega_est[:] = lowpass_step_nb(fp.filter_b, fp.filter_a, fs.filter_state, w_raw)
+                lowpass_step_into_nb(fp.filter_b, fp.filter_a, fs.filter_state, w_raw, fs.omega_est)
             else:
                 fs.omega_est[:] = w_raw
             fs.rate_age = 0.0
@@ -394,8 +429,9 @@ def _estimate(fs, fp, onboard, q_meas, r_meas, src, mode, b_body):
             # and an explicit Euler step of the gyroscopic term is unstable at tens of deg/s)
             w = fs.omega_est.copy()
             w_dot = np.empty(3)
+            _known_torque_into(fs, fp, b_body, work.known_torque)
             euler_rate_into_nb(w, np.zeros(0), onboard.inertia, onboard.inertia_inv, np.zeros((3, 0)),
-                               _known_torque(fs, fp, b_body), np.zeros(0), w_dot)
+                               work.known_torque, np.zeros(0), w_dot)
             for i in range(3):
                 fs.omega_est[i] = w[i] + dt * w_dot[i]
     if src != Source.NONE:
@@ -412,12 +448,12 @@ def _transition(fs, to_mode, reason):
 
 
 @njit(cache=True)
-def flight_software_tick_nb(so, fs, fp, onboard, cmd) -> int:
+def flight_software_tick_nb(so, fs, fp, onboard, cmd, work) -> int:
     """One flight-software tick on the sensor record ``so`` (module doc).
 
     ``fs`` (:data:`FSW_STATE`) is advanced in place, the held commands are written into ``cmd``
-    (:data:`COMMANDS`). Returns the :class:`~gnbverify.simulation.modes.Reason` of a mode change
-    made in this tick, or -1.
+    (:data:`COMMANDS`); ``work`` (:data:`FSW_WORK`) is the tick's scratch. Returns the
+    :class:`~gnbverify.simulation.modes.Reason` of a mode change made in this tick, or -1.
     """
     dt = fp.dt
     t = so.t
@@ -425,8 +461,8 @@ def flight_software_tick_nb(so, fs, fp, onboard, cmd) -> int:
     nw = onboard.wheel_axes.shape[1]
 
     # --- onboard references -------------------------------------------------------------------
-    r_eci = np.empty(3)
-    v_eci = np.empty(3)
+    r_eci = work.r_onboard_eci
+    v_eci = work.v_onboard_eci
     if onboard.orbit_knowledge == OrbitKnowledge.TLE:
         vector_table_into_nb(onboard.orbit, t, r_eci)
         vector_table_rate_into_nb(onboard.orbit, t, v_eci)
@@ -434,58 +470,63 @@ def flight_software_tick_nb(so, fs, fp, onboard, cmd) -> int:
         r_eci[:] = so.position_fix_eci
         v_eci[:] = so.velocity_fix_eci
     eph = onboard.ephemeris
-    sun_eci = np.empty(3)
+    sun_eci = work.sun_eci
     sun_eci_into_nb(eph, t, sun_eci)
-    s_ref = unit_from_to_nb(r_eci, sun_eci)
-    b_ref = np.empty(3)
+    s_ref = work.s_ref
+    unit_from_to_into_nb(r_eci, sun_eci, s_ref)
+    b_ref = work.b_ref
     igrf_field_eci_into_nb(r_eci, gmst_nb(eph, t), onboard.field, b_ref)
     n_st = so.st_count
-    st_body = np.empty((n_st, 3))
-    st_eci = np.empty((n_st, 3))
-    v_obs = np.zeros(3)
+    st_body = so.st_body[:n_st]
+    st_eci = work.st_eci[:n_st]
+    v_obs = work.v_obs
+    v_obs[:] = 0.0
     if fp.aberration_correction:  # the catalogue's directions as the tracker sees them
         earth_velocity_eci_into_nb(eph, t, v_obs)
         for i in range(3):
             v_obs[i] += v_eci[i]
     for p in range(n_st):
-        for i in range(3):
-            st_body[p, i] = so.st_body[p, i]
         aberrate_into_nb(onboard.star_eci[so.st_id[p]], v_obs, st_eci[p])
-    b_body = so.mag_body.copy()
-    s_body = so.sun_body.copy()
+    b_body = so.mag_body
+    s_body = so.sun_body
 
     # --- attitude determination ------------------------------------------------------------------
     q_meas, src = determine_attitude_nb(
         s_body, so.sun_valid, s_ref, b_body, True, b_ref, st_body, st_eci, n_st, so.st_status == TrackerStatus.OK,
         True, fs.q_est.copy(), fs.estimate_valid, fs.omega_est.copy(), dt, fp.triad_min_separation,
     )
-    r_meas = np.zeros((3, 3))
+    r_meas = work.r_meas
+    r_meas[:, :] = 0.0
     if fp.estimator == Estimator.MEKF:
         if src == Source.QUEST:
-            r_meas, ok = quest_covariance_nb(st_body, np.full(n_st, fp.star_sigma))
-            if not ok:
-                r_meas = np.zeros((3, 3))
+            p_meas, ok = quest_covariance_nb(st_body, np.full(n_st, fp.star_sigma))
+            if ok:
+                r_meas[:, :] = p_meas
         elif src == Source.TRIAD:
             bn = b_body / _norm3(b_body)
-            r_meas, ok = triad_covariance_nb(bn, s_body, fp.mag_sigma, fp.sun_sigma)
-            if not ok:
-                r_meas = np.zeros((3, 3))
+            p_meas, ok = triad_covariance_nb(bn, s_body, fp.mag_sigma, fp.sun_sigma)
+            if ok:
+                r_meas[:, :] = p_meas
     mode = fs.mode
-    _estimate(fs, fp, onboard, q_meas, r_meas, src, mode, b_body)
+    _estimate(fs, fp, onboard, q_meas, r_meas, src, mode, b_body, work)
     fs.source = src
-    q_est = fs.q_est.copy()
-    w_est = fs.omega_est.copy()
+    q_est = fs.q_est  # neither is written again in this tick
+    w_est = fs.omega_est
     w_norm = _norm3(w_est)
 
     # wheel momenta from the tachometers, relative to the body: with the total inertia J the
     # spacecraft's momentum is J omega + A h (paper eq. pp), h = I_w Omega
-    h_wheels = np.empty(nw)
+    h_wheels = work.h_wheels_tach[:nw]
     for j in range(nw):
         h_wheels[j] = onboard.wheel_inertia * so.wheel_speed[j]
 
     # field-direction derivative for B-dot
-    b_unit = b_body / _norm3(b_body)
-    b_dot = np.zeros(3)
+    b_unit = work.b_unit
+    b_norm = _norm3(b_body)
+    for i in range(3):
+        b_unit[i] = b_body[i] / b_norm
+    b_dot = work.b_dot
+    b_dot[:] = 0.0
     b_dot_ok = fs.b_prev_valid
     if b_dot_ok:
         for i in range(3):
@@ -494,10 +535,11 @@ def flight_software_tick_nb(so, fs, fp, onboard, cmd) -> int:
     fs.b_prev_valid = True
     # the proportional B-dot acts on the field derivative low-passed like the rates (a raw 1 s
     # difference of an 80 nT magnetometer in a 18 uT field is 0.006 rad/s of noise: it pumps)
-    b_dot_smooth = b_dot.copy()
+    b_dot_smooth = work.b_dot_smooth
+    b_dot_smooth[:] = b_dot
     if b_dot_ok and fp.rate_filter:
         if fs.b_dot_valid:
-            b_dot_smooth = lowpass_step_nb(fp.filter_b, fp.filter_a, fs.b_dot_filter, b_dot)
+            lowpass_step_into_nb(fp.filter_b, fp.filter_a, fs.b_dot_filter, b_dot, b_dot_smooth)
         else:
             lowpass_reset_nb(fp.filter_b, fp.filter_a, fs.b_dot_filter, b_dot)
     fs.b_dot_valid = b_dot_ok
@@ -505,7 +547,11 @@ def flight_software_tick_nb(so, fs, fp, onboard, cmd) -> int:
     # --- mode logic ----------------------------------------------------------------------------
     scheduled = scheduled_target_nb(t, fp.target_start)
     if mode == Mode.DETUMBLE or mode == Mode.SAFE_HOLD:
-        h_body = matvec3_nb(onboard.inertia, w_est) + matvec_nb(onboard.wheel_axes, h_wheels)
+        h_body = work.h_body
+        matvec3_into_nb(onboard.inertia, w_est, work.j_omega)
+        matvec_into_nb(onboard.wheel_axes, h_wheels, h_body)
+        for i in range(3):
+            h_body[i] = work.j_omega[i] + h_body[i]
         if (fs.estimate_valid and w_norm < fp.detumble_exit_rate and scheduled >= 0
                 and _norm3(h_body) < fp.detumble_exit_momentum):
             fs.hold += dt
@@ -566,7 +612,8 @@ def flight_software_tick_nb(so, fs, fp, onboard, cmd) -> int:
                                                      fp.detumble_switch_rate)
     else:
         k = fs.target
-        zero = np.zeros(3)
+        zero = work.zero
+        zero[:] = 0.0
         # fine gains only on a star-tracker attitude (measured or propagated) with a rate differenced
         # from star-tracker attitudes: a QUEST fix after an eclipse still carries the old rate
         fine = (src == Source.QUEST or src == Source.PROPAGATED) and fs.rate_source == Source.QUEST
@@ -585,7 +632,8 @@ def flight_software_tick_nb(so, fs, fp, onboard, cmd) -> int:
             tau = wheel_torque_command_nb(torque, w_est, h_wheels, onboard.wheel_axes, onboard.wheel_axes_pinv)
             for j in range(nw):
                 cmd.wheel_torque[j] = tau[j]
-        h_body = matvec_nb(onboard.wheel_axes, h_wheels)
+        h_body = work.h_body
+        matvec_into_nb(onboard.wheel_axes, h_wheels, h_body)
         if fp.desaturation == Desaturation.CROSS_PRODUCT:
             fs.dipole_demand[:] = desat_dipole_cross_nb(h_body, b_body, fp.desaturation_gain)
         elif fp.desaturation == Desaturation.PAPER:

@@ -10,7 +10,7 @@ from tqdm import tqdm
 
 from . import closed_loop as cl
 from .build import MAX_EVENTS, CaseModel, build_case, built_parameters
-from .flight_software import COMMANDS, initial_state
+from .flight_software import COMMANDS, initial_state, new_work
 from .modes import MODES, REASON_TEXT, Mode, Reason
 from .result import SI_PER_UNIT, SimResult
 
@@ -22,7 +22,7 @@ def run_case(case: CaseModel, progress: bool = False) -> tuple[np.ndarray, np.nd
     per-mode running extremes :data:`~gnbverify.simulation.closed_loop.PEAKS`)."""
     state = case.state0.copy()
     fsw = cl.FlightSoftware(case.fsw, case.onboard, initial_state(case.initial_mode, case.initial_target),
-                            np.zeros(1, dtype=COMMANDS))
+                            np.zeros(1, dtype=COMMANDS), new_work())
     n_rows = (case.n_ticks + case.log_every - 1) // case.log_every
     log = cl.Log(np.zeros(n_rows, dtype=cl.LOG_ROW), np.zeros(MAX_EVENTS, dtype=cl.EVENT),
                  np.zeros(1, dtype=cl.COUNTS), case.log_every, cl.new_peaks(), np.zeros(1, dtype=cl.HOLD))

@@ -97,10 +97,21 @@ class SensorNoise(NamedTuple):
 
 
 @njit(cache=True)
+def unit_from_to_into_nb(origin: np.ndarray, target: np.ndarray, out: np.ndarray) -> None:
+    """``out = (target - origin) / |target - origin|`` (``out`` must not alias ``origin``)."""
+    for i in range(3):
+        out[i] = target[i] - origin[i]
+    n = np.sqrt(out[0] * out[0] + out[1] * out[1] + out[2] * out[2])
+    for i in range(3):
+        out[i] /= n
+
+
+@njit(cache=True)
 def unit_from_to_nb(origin: np.ndarray, target: np.ndarray) -> np.ndarray:
-    """``(target - origin) / |target - origin|``."""
-    d = target - origin
-    return d / np.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
+    """``(target - origin) / |target - origin|``, a new vector (:func:`unit_from_to_into_nb`)."""
+    out = np.empty(3)
+    unit_from_to_into_nb(origin, target, out)
+    return out
 
 
 @njit(cache=True)
