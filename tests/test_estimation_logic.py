@@ -8,7 +8,7 @@ from gnbverify.attitude import quat_multiply_nb, quat_to_dcm_nb
 from gnbverify import attitude as att
 from gnbverify.estimation import TRIAD_MIN_SEPARATION_RAD, Source, determine_attitude, propagate_quaternion
 from gnbverify.estimation.triad import triad
-from gnbverify.estimation.logic import determine_attitude_nb
+from gnbverify.estimation.logic import determine_attitude_into_nb
 from gnbverify.estimation.rates import propagate_quat_nb
 
 Q_TRUE = att.quat_normalize(np.array([0.3, -0.5, 0.2, 0.78]))
@@ -108,16 +108,18 @@ def _eclipse_pass(q0, omega_true, omega_est, s_eci, b_eci, stars_eci, n, eclipse
     """Compiled loop over ticks: truth at constant rate; Sun lost in eclipse; star tracker off."""
     q_true = q0.copy()
     q_est = q0.copy()
+    q_new = np.empty(4)
     sources = np.zeros(n, dtype=np.int64)
     errors = np.zeros(n)
     for k in range(n):
         q_true = propagate_quat_nb(q_true, omega_true, 1.0)
         a = quat_to_dcm_nb(q_true)
-        q_est, src = determine_attitude_nb(
+        src = determine_attitude_into_nb(
             a @ s_eci, not (eclipse_from <= k < eclipse_to), s_eci, a @ b_eci, True, b_eci,
             stars_eci @ a.T, stars_eci, stars_eci.shape[0], False, True, q_est, True, omega_est, 1.0,
-            TRIAD_MIN_SEPARATION_RAD,
+            TRIAD_MIN_SEPARATION_RAD, q_new,
         )
+        q_est[:] = q_new
         sources[k] = src
         d = quat_multiply_nb(q_est, np.array([-q_true[0], -q_true[1], -q_true[2], q_true[3]]))
         errors[k] = 2.0 * np.arctan2(np.sqrt(d[0] ** 2 + d[1] ** 2 + d[2] ** 2), abs(d[3]))

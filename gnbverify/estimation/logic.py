@@ -23,10 +23,10 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from gnbverify.estimation.rates import propagate_quat_nb
+from gnbverify.estimation.rates import propagate_quat_into_nb
 from gnbverify.estimation.sources import Source
-from gnbverify.estimation.triad import triad_nb
-from gnbverify.estimation.wahba import quest_nb
+from gnbverify.estimation.triad import MIN_SEPARATION_RAD, triad_into_nb
+from gnbverify.estimation.wahba import quest_into_nb
 
 
 TRIAD_MIN_SEPARATION_RAD = float(np.deg2rad(5.0))
@@ -36,7 +36,7 @@ sensors, beyond which propagating the last estimate for a few ticks is the bette
 
 
 @njit(cache=True)
-def determine_attitude_nb(
+def determine_attitude_into_nb(
     s_body: np.ndarray,
     sun_valid: bool,
     s_eci: np.ndarray,
@@ -53,8 +53,10 @@ def determine_attitude_nb(
     omega_body: np.ndarray,
     dt: float,
     min_sun_mag_separation_rad: float,
-) -> tuple[np.ndarray, int]:
-    """One tick of the selection logic (module doc); returns ``(q, source)``.
+    q: np.ndarray,
+) -> int:
+    """One tick of the selection logic (module doc): writes the quaternion into ``q`` (not
+    ``q_prev``: a solver that refuses its problem leaves NaN there) and returns its source.
 
     ``s_body``/``s_eci``: measured and reference Sun directions; ``b_body``/``b_eci``: measured and
     model magnetic field (any scale); ``star_body``/``star_eci`` (k, 3): tracked star directions
@@ -63,16 +65,16 @@ def determine_attitude_nb(
     """
     if star_tracker_enabled and star_valid and star_count >= 2:
         n = min(star_count, star_body.shape[0])
-        q, ok = quest_nb(star_body[:n], star_eci[:n], np.ones(n))
-        if ok:
-            return q, Source.QUEST
+        if quest_into_nb(star_body[:n], star_eci[:n], np.ones(n), MIN_SEPARATION_RAD, q):
+            return Source.QUEST
     if sun_valid and mag_valid:
-        q, ok = triad_nb(b_body, s_body, b_eci, s_eci, min_sun_mag_separation_rad)
-        if ok:
-            return q, Source.TRIAD
+        if triad_into_nb(b_body, s_body, b_eci, s_eci, min_sun_mag_separation_rad, q):
+            return Source.TRIAD
     if prev_valid:
-        return propagate_quat_nb(q_prev, omega_body, dt), Source.PROPAGATED
-    return q_prev.copy(), Source.NONE
+        propagate_quat_into_nb(q_prev, omega_body, dt, q)
+        return Source.PROPAGATED
+    q[:] = q_prev
+    return Source.NONE
 
 
 def determine_attitude(
@@ -93,7 +95,7 @@ def determine_attitude(
     star_tracker_enabled: bool = True,
     min_sun_mag_separation_rad: float = TRIAD_MIN_SEPARATION_RAD,
 ) -> tuple[np.ndarray, int]:
-    """Python wrapper of :func:`determine_attitude_nb`; all stars in ``star_body`` (k, 3) are used."""
+    """Python wrapper of :func:`determine_attitude_into_nb`; all stars in ``star_body`` (k, 3) are used."""
     star_body = np.ascontiguousarray(np.reshape(star_body, (-1, 3)), dtype=float)
     star_eci = np.ascontiguousarray(np.reshape(star_eci, (-1, 3)), dtype=float)
     if star_body.shape != star_eci.shape:
@@ -101,7 +103,8 @@ def determine_attitude(
     vec = [np.ascontiguousarray(v, dtype=float) for v in (s_body, s_eci, b_body, b_eci, q_prev, omega_body)]
     if [v.shape for v in vec] != [(3,)] * 4 + [(4,), (3,)]:
         raise ValueError("vectors must have shape (3,) and q_prev shape (4,)")
-    q, source = determine_attitude_nb(
+    q = np.empty(4)
+    source = determine_attitude_into_nb(
         vec[0],
         bool(sun_valid),
         vec[1],
@@ -118,5 +121,6 @@ def determine_attitude(
         vec[5],
         float(dt),
         float(min_sun_mag_separation_rad),
+        q,
     )
     return q, int(source)

@@ -33,8 +33,9 @@ from numba import njit
 
 
 @njit(cache=True)
-def propagate_quat_nb(q: np.ndarray, omega_body: np.ndarray, dt: float) -> np.ndarray:
-    """Exact solution of ``q' = 1/2 U(omega) q`` (paper) for a rate constant over ``dt`` [s].
+def propagate_quat_into_nb(q: np.ndarray, omega_body: np.ndarray, dt: float, out: np.ndarray) -> None:
+    """Exact solution of ``q' = 1/2 U(omega) q`` (paper) for a rate constant over ``dt`` [s], into
+    ``out`` (which may be ``q``).
 
     ``q(t+dt) = exp(U(w) dt/2) q(t) = [cos(|w| dt/2) I4 + sin(|w| dt/2)/|w| U(w)] q(t)``, the
     closed form of the matrix exponential since ``U(w)^2 = -|w|^2 I4``. Renormalised.
@@ -46,7 +47,6 @@ def propagate_quat_nb(q: np.ndarray, omega_body: np.ndarray, dt: float) -> np.nd
     # sin(half)/wn, with its limit dt/2 for a vanishing rate
     s = np.sin(half) / wn if wn * dt > 1e-8 else 0.5 * dt
     x, y, z, w = q[0], q[1], q[2], q[3]
-    out = np.empty(4)
     # U(w) q = [-w x q_v + q4 w, -w . q_v]
     out[0] = c * x + s * (-(wy * z - wz * y) + w * wx)
     out[1] = c * y + s * (-(wz * x - wx * z) + w * wy)
@@ -55,6 +55,13 @@ def propagate_quat_nb(q: np.ndarray, omega_body: np.ndarray, dt: float) -> np.nd
     n = np.sqrt(out[0] ** 2 + out[1] ** 2 + out[2] ** 2 + out[3] ** 2)
     for i in range(4):
         out[i] /= n
+
+
+@njit(cache=True)
+def propagate_quat_nb(q: np.ndarray, omega_body: np.ndarray, dt: float) -> np.ndarray:
+    """:func:`propagate_quat_into_nb` into a new quaternion."""
+    out = np.empty(4)
+    propagate_quat_into_nb(q, omega_body, dt, out)
     return out
 
 

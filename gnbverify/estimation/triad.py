@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from gnbverify.attitude import cross3_nb, dcm_to_quat_nb
+from gnbverify.attitude import cross3_into_nb, dcm_to_quat_into_nb
 
 MIN_SEPARATION_RAD = 1.0e-3
 """Smallest angle [rad] between the two vectors of a pair (or its supplement) that TRIAD and the
@@ -40,35 +40,48 @@ def _unit3_nb(v: np.ndarray, out: np.ndarray) -> bool:
 
 
 @njit(cache=True)
-def triad_nb(
-    b1: np.ndarray, b2: np.ndarray, r1: np.ndarray, r2: np.ndarray, min_separation_rad: float = MIN_SEPARATION_RAD
-) -> tuple[np.ndarray, bool]:
-    """TRIAD quaternion (ECI to body) with the first pair as anchor (M&C eq. 5.11).
+def triad_into_nb(
+    b1: np.ndarray, b2: np.ndarray, r1: np.ndarray, r2: np.ndarray, min_separation_rad: float, q: np.ndarray
+) -> bool:
+    """TRIAD quaternion (ECI to body) with the first pair as anchor (M&C eq. 5.11), into ``q``.
 
-    Returns ``(q, ok)``; ``ok`` is False (and ``q`` NaN) for zero/non-finite vectors or when
-    either pair is closer to (anti-)parallel than ``min_separation_rad``.
+    Returns ``ok``: False (and ``q`` NaN) for zero/non-finite vectors or when either pair is
+    closer to (anti-)parallel than ``min_separation_rad``.
     """
-    q = np.full(4, np.nan)
-    u1, u2, s1, s2 = np.empty(3), np.empty(3), np.empty(3), np.empty(3)
+    work = np.empty((11, 3))  # one block for the unit vectors, the two triads and the attitude matrix
+    u1, u2, s1, s2, bx, rx, b3, r3 = work[0], work[1], work[2], work[3], work[4], work[5], work[6], work[7]
+    a = work[8:]
     if not (_unit3_nb(b1, u1) and _unit3_nb(b2, u2) and _unit3_nb(r1, s1) and _unit3_nb(r2, s2)):
-        return q, False
-    bx = cross3_nb(u1, u2)
-    rx = cross3_nb(s1, s2)
+        q[:] = np.nan
+        return False
+    cross3_into_nb(u1, u2, bx)
+    cross3_into_nb(s1, s2, rx)
     nb = np.sqrt(bx[0] ** 2 + bx[1] ** 2 + bx[2] ** 2)
     nr = np.sqrt(rx[0] ** 2 + rx[1] ** 2 + rx[2] ** 2)
     smin = np.sin(min_separation_rad)
     if nb < smin or nr < smin:
-        return q, False
+        q[:] = np.nan
+        return False
     for i in range(3):
         bx[i] /= nb
         rx[i] /= nr
-    b3 = cross3_nb(u1, bx)
-    r3 = cross3_nb(s1, rx)
-    a = np.empty((3, 3))
+    cross3_into_nb(u1, bx, b3)
+    cross3_into_nb(s1, rx, r3)
     for i in range(3):
         for j in range(3):
             a[i, j] = u1[i] * s1[j] + bx[i] * rx[j] + b3[i] * r3[j]
-    return dcm_to_quat_nb(a), True
+    dcm_to_quat_into_nb(a, q)
+    return True
+
+
+@njit(cache=True)
+def triad_nb(
+    b1: np.ndarray, b2: np.ndarray, r1: np.ndarray, r2: np.ndarray, min_separation_rad: float = MIN_SEPARATION_RAD
+) -> tuple[np.ndarray, bool]:
+    """:func:`triad_into_nb` returning ``(q, ok)``, ``q`` a new array."""
+    q = np.empty(4)
+    ok = triad_into_nb(b1, b2, r1, r2, min_separation_rad, q)
+    return q, ok
 
 
 @njit(cache=True)

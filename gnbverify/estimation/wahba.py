@@ -65,7 +65,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from gnbverify.attitude import quat_multiply_nb
+from gnbverify.attitude import quat_multiply_into_nb
 from gnbverify.estimation.triad import MIN_SEPARATION_RAD
 
 DEGENERATE_GAP = 1.0e-12
@@ -77,37 +77,36 @@ QUEST_MIN_SLOPE = 1.0e-3
 Newton root below which :func:`quest_nb` falls back to the eigen-decomposition (module doc)."""
 
 @njit(cache=True)
-def _attitude_profile_nb(
-    b: np.ndarray, r: np.ndarray, w: np.ndarray, min_separation_rad: float
-) -> tuple[np.ndarray, bool]:
-    """Attitude profile matrix ``B = sum w_i b_i r_i^T`` (weights normalised, vectors unit).
+def _attitude_profile_into_nb(
+    b: np.ndarray, r: np.ndarray, w: np.ndarray, min_separation_rad: float, bu: np.ndarray, ru: np.ndarray,
+    bm: np.ndarray,
+) -> bool:
+    """Attitude profile matrix ``B = sum w_i b_i r_i^T`` (weights normalised, vectors unit), into ``bm``.
 
-    ``ok`` is False for negative/non-finite weights, a non-finite or zero vector with positive
-    weight, or when no pair of weighted vectors is separated by ``min_separation_rad`` in both
-    frames (the attitude is then unobservable).
+    ``bu``, ``ru`` (n, 3) receive the unit vectors (scratch). Returns False for negative/non-finite
+    weights, a non-finite or zero vector with positive weight, or when no pair of weighted vectors
+    is separated by ``min_separation_rad`` in both frames (the attitude is then unobservable).
     """
     n = b.shape[0]
-    bm = np.zeros((3, 3))
+    bm[:, :] = 0.0
     if r.shape[0] != n or w.shape[0] != n:
-        return bm, False
-    bu = np.zeros((n, 3))
-    ru = np.zeros((n, 3))
+        return False
     wsum = 0.0
     for i in range(n):
         if not (np.isfinite(w[i]) and w[i] >= 0.0):
-            return bm, False
+            return False
         if w[i] == 0.0:
             continue
         nb = np.sqrt(b[i, 0] ** 2 + b[i, 1] ** 2 + b[i, 2] ** 2)
         nr = np.sqrt(r[i, 0] ** 2 + r[i, 1] ** 2 + r[i, 2] ** 2)
         if not (nb > 0.0 and nr > 0.0 and np.isfinite(nb) and np.isfinite(nr)):
-            return bm, False
+            return False
         for j in range(3):
             bu[i, j] = b[i, j] / nb
             ru[i, j] = r[i, j] / nr
         wsum += w[i]
     if not wsum > 0.0:
-        return bm, False
+        return False
     smin2 = np.sin(min_separation_rad) ** 2
     observable = False
     for i in range(n):
@@ -130,7 +129,7 @@ def _attitude_profile_nb(
                 observable = True
                 break
     if not observable:
-        return bm, False
+        return False
     for i in range(n):
         if w[i] == 0.0:
             continue
@@ -138,18 +137,18 @@ def _attitude_profile_nb(
         for j in range(3):
             for m in range(3):
                 bm[j, m] += wi * bu[i, j] * ru[i, m]
-    return bm, True
-
+    return True
 
 
 @njit(cache=True)
-def _profile_invariants_nb(
-    bm: np.ndarray,
-) -> tuple[np.ndarray, float, np.ndarray, np.ndarray, np.ndarray, float, float]:
-    """``S = B + B^T``, ``sigma = tr B``, ``z``, ``S z``, ``S^2 z``, ``kappa = tr adj S``, ``Delta = det S``."""
-    s = bm + bm.T
+def _profile_invariants_into_nb(bm: np.ndarray, s: np.ndarray, zv: np.ndarray) -> tuple[float, float, float]:
+    """``S = B + B^T`` into ``s`` and the rows ``z``, ``S z``, ``S^2 z`` into ``zv`` (3 x 3);
+    returns ``(sigma = tr B, kappa = tr adj S, Delta = det S)``."""
+    for i in range(3):
+        for j in range(3):
+            s[i, j] = bm[i, j] + bm[j, i]
     sigma = bm[0, 0] + bm[1, 1] + bm[2, 2]
-    z = np.empty(3)
+    z, sz, ssz = zv[0], zv[1], zv[2]
     z[0], z[1], z[2] = bm[1, 2] - bm[2, 1], bm[2, 0] - bm[0, 2], bm[0, 1] - bm[1, 0]
     m00 = s[1, 1] * s[2, 2] - s[1, 2] * s[2, 1]
     m11 = s[0, 0] * s[2, 2] - s[0, 2] * s[2, 0]
@@ -157,32 +156,30 @@ def _profile_invariants_nb(
     m01 = s[1, 0] * s[2, 2] - s[1, 2] * s[2, 0]
     m02 = s[1, 0] * s[2, 1] - s[1, 1] * s[2, 0]
     delta = s[0, 0] * m00 - s[0, 1] * m01 + s[0, 2] * m02
-    sz = np.empty(3)
     for i in range(3):
         sz[i] = s[i, 0] * z[0] + s[i, 1] * z[1] + s[i, 2] * z[2]
-    ssz = np.empty(3)
     for i in range(3):
         ssz[i] = s[i, 0] * sz[0] + s[i, 1] * sz[1] + s[i, 2] * sz[2]
-    return s, sigma, z, sz, ssz, m00 + m11 + m22, delta
+    return sigma, m00 + m11 + m22, delta
 
 
 @njit(cache=True)
-def _quest_eigvec_nb(
-    sigma: float, z: np.ndarray, sz: np.ndarray, ssz: np.ndarray, kappa: float, delta: float, lam: float
-) -> tuple[np.ndarray, float]:
-    """Unnormalised optimal quaternion ``[x, gamma]`` for the profile invariants and eigenvalue ``lam``.
+def _quest_eigvec_into_nb(
+    sigma: float, zv: np.ndarray, kappa: float, delta: float, lam: float, v: np.ndarray
+) -> float:
+    """Unnormalised optimal quaternion ``[x, gamma]`` for the profile invariants (``zv``: rows
+    ``z``, ``S z``, ``S^2 z``) and eigenvalue ``lam``, into ``v``; returns its norm.
 
     Shuster's closed form (M&C sec. 5.3.3): ``alpha = lam^2 - sigma^2 + kappa``,
     ``beta = lam - sigma``, ``gamma = (lam + sigma) alpha - Delta``,
-    ``x = (alpha I + beta S + S^2) z``. Returns the vector and its norm.
+    ``x = (alpha I + beta S + S^2) z``.
     """
     alpha = lam * lam - sigma * sigma + kappa
     beta = lam - sigma
-    v = np.empty(4)
     for i in range(3):
-        v[i] = alpha * z[i] + beta * sz[i] + ssz[i]
+        v[i] = alpha * zv[0, i] + beta * zv[1, i] + zv[2, i]
     v[3] = (lam + sigma) * alpha - delta
-    return v, np.sqrt(v[0] ** 2 + v[1] ** 2 + v[2] ** 2 + v[3] ** 2)
+    return np.sqrt(v[0] ** 2 + v[1] ** 2 + v[2] ** 2 + v[3] ** 2)
 
 
 @njit(cache=True)
@@ -257,57 +254,89 @@ def _q_method_nb(bm: np.ndarray) -> tuple[np.ndarray, bool]:
 
 
 @njit(cache=True)
-def quest_nb(
-    b: np.ndarray, r: np.ndarray, w: np.ndarray, min_separation_rad: float = MIN_SEPARATION_RAD
-) -> tuple[np.ndarray, bool]:
-    """QUEST quaternion (ECI to body) from body ``b`` (n,3), ECI ``r`` (n,3), weights ``w`` (n,).
+def _q_method_into_nb(bm: np.ndarray, q: np.ndarray) -> bool:
+    """:func:`_q_method_nb` into ``q``."""
+    qd, ok = _q_method_nb(bm)
+    q[:] = qd
+    return ok
+
+
+@njit(cache=True)
+def quest_into_nb(b: np.ndarray, r: np.ndarray, w: np.ndarray, min_separation_rad: float, q: np.ndarray) -> bool:
+    """QUEST quaternion (ECI to body) from body ``b`` (n,3), ECI ``r`` (n,3), weights ``w`` (n,), into ``q``.
 
     Shuster & Oh (1981), M&C sec. 5.3.3: Newton on the characteristic quartic, closed-form
     eigenvector, sequential rotations beyond 120 deg, one Rayleigh-quotient refinement of the
     eigenvalue; the symmetric eigen-decomposition instead where the quartic's slope at its root is
-    below :data:`QUEST_MIN_SLOPE` (module doc). Returns ``(q, ok)`` with ``q4 >= 0``; ``ok`` False
-    (``q`` NaN) on degenerate input, exactly as :func:`davenport_nb`.
+    below :data:`QUEST_MIN_SLOPE` (module doc). Writes ``q`` with ``q4 >= 0`` and returns ``ok``;
+    ``ok`` False (``q`` NaN) on degenerate input, exactly as :func:`davenport_nb`.
     """
-    q = np.full(4, np.nan)
-    bm, ok = _attitude_profile_nb(b, r, w, min_separation_rad)
-    if not ok:
-        return q, False
-    s, sigma, z, sz, ssz, kappa, delta = _profile_invariants_nb(bm)
-    lam, slope = _quest_lambda_nb(sigma, z, sz, kappa, delta)  # invariant under the frame turns below
+    n = b.shape[0]
+    # the solution's vectors and matrices in three blocks (the flight software calls this at
+    # every tick; a heap allocation costs about 30 ns): the unit vectors; the profile B, and S
+    # and the rows z, S z, S^2 z of the frame solved in and of a frame turned by 180 deg (with
+    # its B); the closed-form vectors of the two frames and the turn's quaternion
+    units = np.empty((2, n, 3))
+    mats = np.empty((6, 3, 3))
+    vecs = np.empty((3, 4))
+    bm, s, zv, bt, s_t, zv_t = mats[0], mats[1], mats[2], mats[3], mats[4], mats[5]
+    v, v_t = vecs[0], vecs[1]
+    if not _attitude_profile_into_nb(b, r, w, min_separation_rad, units[0], units[1], bm):
+        q[:] = np.nan
+        return False
+    sigma, kappa, delta = _profile_invariants_into_nb(bm, s, zv)
+    lam, slope = _quest_lambda_nb(sigma, zv[0], zv[1], kappa, delta)  # invariant under the frame turns below
     if not slope >= QUEST_MIN_SLOPE:
-        return _q_method_nb(bm)
-    v, nv = _quest_eigvec_nb(sigma, z, sz, ssz, kappa, delta, lam)
+        return _q_method_into_nb(bm, q)
+    nv = _quest_eigvec_into_nb(sigma, zv, kappa, delta, lam, v)
     # at the eigenvalue v = f'(lambda_1) q4 q, so |v| / f' estimates |q4| of this frame's solution
     # (robust where q4 ~ 0 and v is rounding noise, unlike |gamma| / |v|)
     best_ratio = nv / slope
     best_axis = -1
     if not best_ratio >= 0.5:  # rotation beyond 120 deg: solve in frames turned by 180 deg
         for axis in range(3):
-            bt = bm.copy()
+            bt[:, :] = bm
             for col in range(3):
                 if col != axis:  # B T_i with T_i = 2 e_i e_i^T - I
                     for row in range(3):
                         bt[row, col] = -bt[row, col]
-            inv = _profile_invariants_nb(bt)
-            vt, nt = _quest_eigvec_nb(inv[1], inv[2], inv[3], inv[4], inv[5], inv[6], lam)
+            sigma_t, kappa_t, delta_t = _profile_invariants_into_nb(bt, s_t, zv_t)
+            nt = _quest_eigvec_into_nb(sigma_t, zv_t, kappa_t, delta_t, lam, v_t)
             ratio = nt / slope
-            if ratio > best_ratio:
-                best_ratio, best_axis, v = ratio, axis, vt
-                s, sigma, z, sz, ssz, kappa, delta = inv
+            if ratio > best_ratio:  # solve in the turned frame: swap the two frames' buffers
+                best_ratio, best_axis = ratio, axis
+                sigma, kappa, delta = sigma_t, kappa_t, delta_t
+                s, zv, v, s_t, zv_t, v_t = s_t, zv_t, v_t, s, zv, v
             if ratio >= 0.5:  # max_i |q_i| >= 1/2 guarantees one of the three frames passes
                 break
-    lam = _rayleigh_quotient_nb(s, sigma, z, v)
-    v, nv = _quest_eigvec_nb(sigma, z, sz, ssz, kappa, delta, lam)
+    lam = _rayleigh_quotient_nb(s, sigma, zv[0], v)
+    nv = _quest_eigvec_into_nb(sigma, zv, kappa, delta, lam, v_t)
     if not (nv > 0.0 and np.isfinite(nv)):
-        return _q_method_nb(bm)
-    qp = v / nv
-    if best_axis >= 0:
-        e = np.zeros(4)
+        return _q_method_into_nb(bm, q)
+    if best_axis >= 0:  # back from the turned frame: q = q' ⊗ e_i
+        e = vecs[2]
+        e[:] = 0.0
         e[best_axis] = 1.0
-        qp = quat_multiply_nb(qp, e)
-    if qp[3] < 0.0:
-        qp = -qp
-    return qp, True
+        for i in range(4):
+            v[i] = v_t[i] / nv
+        quat_multiply_into_nb(v, e, q)
+    else:
+        for i in range(4):
+            q[i] = v_t[i] / nv
+    if q[3] < 0.0:
+        for i in range(4):
+            q[i] = -q[i]
+    return True
+
+
+@njit(cache=True)
+def quest_nb(
+    b: np.ndarray, r: np.ndarray, w: np.ndarray, min_separation_rad: float = MIN_SEPARATION_RAD
+) -> tuple[np.ndarray, bool]:
+    """:func:`quest_into_nb` returning ``(q, ok)``, ``q`` a new array."""
+    q = np.empty(4)
+    ok = quest_into_nb(b, r, w, min_separation_rad, q)
+    return q, ok
 
 
 @njit(cache=True)
@@ -319,8 +348,9 @@ def davenport_nb(
     Same inputs and failure flag as :func:`quest_nb`; also fails if the eigen-gap is at most
     :data:`DEGENERATE_GAP` (optimum not unique to working precision).
     """
-    bm, ok = _attitude_profile_nb(b, r, w, min_separation_rad)
-    if not ok:
+    n = b.shape[0]
+    bm = np.empty((3, 3))
+    if not _attitude_profile_into_nb(b, r, w, min_separation_rad, np.empty((n, 3)), np.empty((n, 3)), bm):
         return np.full(4, np.nan), False
     return _q_method_nb(bm)
 

@@ -18,7 +18,7 @@ paper:
   model's absolute rotor momentum would count the rotors' axial inertia twice).
 * **Attitude determination** (paper sec. "Attitude Determination"): star-tracker QUEST when the
   tracker outputs, otherwise Sun sensor + magnetometer TRIAD, otherwise the last estimate
-  propagated with the last rate (:func:`gnbverify.estimation.logic.determine_attitude_nb`). The
+  propagated with the last rate (:func:`gnbverify.estimation.logic.determine_attitude_into_nb`). The
   magnetometer is sampled with the torquers off (duty cycling), so it sees only the bus's
   residual dipole.
 * **Rates** (paper sec. "Angular Velocity Estimation" and "Filtering"): backward differences of
@@ -80,7 +80,7 @@ from ..environment.tables import (
     vector_table_rate_into_nb,
 )
 from ..estimation.filters import lowpass_reset_nb, lowpass_step_into_nb
-from ..estimation.logic import determine_attitude_nb
+from ..estimation.logic import determine_attitude_into_nb
 from ..estimation.mekf import mekf_predict_nb, mekf_update_nb
 from ..estimation.rates import rate_backward_quat_nb
 from ..estimation.sources import Source
@@ -491,9 +491,10 @@ def flight_software_tick_nb(so, fs, fp, onboard, cmd, work) -> int:
     s_body = so.sun_body
 
     # --- attitude determination ------------------------------------------------------------------
-    q_meas, src = determine_attitude_nb(
+    q_meas = work.q_meas
+    src = determine_attitude_into_nb(
         s_body, so.sun_valid, s_ref, b_body, True, b_ref, st_body, st_eci, n_st, so.st_status == TrackerStatus.OK,
-        True, fs.q_est.copy(), fs.estimate_valid, fs.omega_est.copy(), dt, fp.triad_min_separation,
+        True, fs.q_est, fs.estimate_valid, fs.omega_est, dt, fp.triad_min_separation, q_meas,
     )
     r_meas = work.r_meas
     r_meas[:, :] = 0.0
