@@ -213,10 +213,16 @@ def quat_multiply_nb(p: np.ndarray, q: np.ndarray) -> np.ndarray:
 
 
 @njit(cache=True)
-def quat_conjugate_nb(q: np.ndarray) -> np.ndarray:
-    """Compiled :func:`quat_conjugate` for one quaternion."""
-    out = np.empty(4)
+def quat_conjugate_into_nb(q: np.ndarray, out: np.ndarray) -> None:
+    """Compiled :func:`quat_conjugate` for one quaternion, into ``out``."""
     out[0], out[1], out[2], out[3] = -q[0], -q[1], -q[2], q[3]
+
+
+@njit(cache=True)
+def quat_conjugate_nb(q: np.ndarray) -> np.ndarray:
+    """Compiled :func:`quat_conjugate` for one quaternion, a new quaternion."""
+    out = np.empty(4)
+    quat_conjugate_into_nb(q, out)
     return out
 
 

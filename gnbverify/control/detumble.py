@@ -20,7 +20,6 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from ..attitude import cross3_nb
 
 DEG = np.pi / 180.0
 
@@ -44,31 +43,50 @@ def geomagnetic_inclination(orbit_normal_eci: np.ndarray, dipole_axis_eci: np.nd
 
 
 @njit(cache=True)
-def bang_bang_bdot_nb(b_dot_body: np.ndarray, m_max: float) -> np.ndarray:
-    """Bang-bang B-dot dipole ``m = -m_max sign(b')`` (paper eq. par1), per axis."""
-    m = np.empty(3)
+def bang_bang_bdot_into_nb(b_dot_body: np.ndarray, m_max: float, out: np.ndarray) -> None:
+    """Bang-bang B-dot dipole ``m = -m_max sign(b')`` (paper eq. par1), per axis, into ``out``."""
     for k in range(3):
-        m[k] = -m_max * np.sign(b_dot_body[k])
+        out[k] = -m_max * np.sign(b_dot_body[k])
+
+
+@njit(cache=True)
+def bang_bang_bdot_nb(b_dot_body: np.ndarray, m_max: float) -> np.ndarray:
+    """:func:`bang_bang_bdot_into_nb`, a new vector."""
+    m = np.empty(3)
+    bang_bang_bdot_into_nb(b_dot_body, m_max, m)
     return m
 
 
 @njit(cache=True)
-def bcross_dipole_nb(omega_body: np.ndarray, b_body: np.ndarray, k_det: float) -> np.ndarray:
-    """Rate-feedback dipole demand ``m = k_det (omega x b) / |B|`` (M&C eq. 7.48), unlimited.
+def bcross_dipole_into_nb(omega_body: np.ndarray, b_body: np.ndarray, k_det: float, out: np.ndarray) -> None:
+    """Rate-feedback dipole demand ``m = k_det (omega x b) / |B|`` (M&C eq. 7.48), unlimited, into ``out``.
 
     With ``b = B/|B|`` its torque is ``m x B = -k_det (b x omega) x b``, the paper's
     low-rate branch of eq. (detumbling): it damps the rate component normal to the field.
     """
     bn = np.sqrt(b_body[0] ** 2 + b_body[1] ** 2 + b_body[2] ** 2)
     if bn == 0.0:
-        return np.zeros(3)
-    u = b_body / bn
-    return k_det / bn * cross3_nb(omega_body, u)
+        out[:] = 0.0
+        return
+    ux, uy, uz = b_body[0] / bn, b_body[1] / bn, b_body[2] / bn
+    wx, wy, wz = omega_body[0], omega_body[1], omega_body[2]
+    k = k_det / bn
+    out[0] = k * (wy * uz - wz * uy)
+    out[1] = k * (wz * ux - wx * uz)
+    out[2] = k * (wx * uy - wy * ux)
 
 
 @njit(cache=True)
-def bdot_dipole_nb(b_dot_body: np.ndarray, b_body: np.ndarray, k_det: float) -> np.ndarray:
-    """Proportional B-dot dipole demand ``m = -k_det b' / |B|`` (M&C eq. 7.49), unlimited.
+def bcross_dipole_nb(omega_body: np.ndarray, b_body: np.ndarray, k_det: float) -> np.ndarray:
+    """:func:`bcross_dipole_into_nb`, a new vector."""
+    m = np.empty(3)
+    bcross_dipole_into_nb(omega_body, b_body, k_det, m)
+    return m
+
+
+@njit(cache=True)
+def bdot_dipole_into_nb(b_dot_body: np.ndarray, b_body: np.ndarray, k_det: float, out: np.ndarray) -> None:
+    """Proportional B-dot dipole demand ``m = -k_det b' / |B|`` (M&C eq. 7.49), unlimited, into ``out``.
 
     ``b'`` is the measured rate of change of the unit field direction in body axes. For a field
     fixed in inertial space ``b' = -omega x b``, so this is the B-cross law of
@@ -78,8 +96,39 @@ def bdot_dipole_nb(b_dot_body: np.ndarray, b_body: np.ndarray, k_det: float) -> 
     """
     bn = np.sqrt(b_body[0] ** 2 + b_body[1] ** 2 + b_body[2] ** 2)
     if bn == 0.0:
-        return np.zeros(3)
-    return -k_det / bn * b_dot_body
+        out[:] = 0.0
+        return
+    k = -k_det / bn
+    for i in range(3):
+        out[i] = k * b_dot_body[i]
+
+
+@njit(cache=True)
+def bdot_dipole_nb(b_dot_body: np.ndarray, b_body: np.ndarray, k_det: float) -> np.ndarray:
+    """:func:`bdot_dipole_into_nb`, a new vector."""
+    m = np.empty(3)
+    bdot_dipole_into_nb(b_dot_body, b_body, k_det, m)
+    return m
+
+
+@njit(cache=True)
+def detumble_dipole_into_nb(
+    omega_body: np.ndarray,
+    b_body: np.ndarray,
+    b_dot_body: np.ndarray,
+    k_det: float,
+    m_max: float,
+    switch_rate: float,
+    out: np.ndarray,
+) -> None:
+    """Paper eq. (detumbling), into ``out``: bang-bang B-dot while ``|omega| >= switch_rate``
+    (1 deg/s in the paper), the B-cross rate feedback below it (its demand, unlimited; ``m_max``
+    is the bang-bang level). Inputs are flight-software estimates."""
+    w = np.sqrt(omega_body[0] ** 2 + omega_body[1] ** 2 + omega_body[2] ** 2)
+    if w >= switch_rate:
+        bang_bang_bdot_into_nb(b_dot_body, m_max, out)
+    else:
+        bcross_dipole_into_nb(omega_body, b_body, k_det, out)
 
 
 @njit(cache=True)
@@ -91,10 +140,7 @@ def detumble_dipole_nb(
     m_max: float,
     switch_rate: float,
 ) -> np.ndarray:
-    """Paper eq. (detumbling): bang-bang B-dot while ``|omega| >= switch_rate`` (1 deg/s in the
-    paper), the B-cross rate feedback below it (its demand, unlimited; ``m_max`` is the bang-bang
-    level). Inputs are flight-software estimates."""
-    w = np.sqrt(omega_body[0] ** 2 + omega_body[1] ** 2 + omega_body[2] ** 2)
-    if w >= switch_rate:
-        return bang_bang_bdot_nb(b_dot_body, m_max)
-    return bcross_dipole_nb(omega_body, b_body, k_det)
+    """:func:`detumble_dipole_into_nb`, a new vector."""
+    m = np.empty(3)
+    detumble_dipole_into_nb(omega_body, b_body, b_dot_body, k_det, m_max, switch_rate, m)
+    return m

@@ -18,7 +18,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from ..attitude import quat_conjugate_nb, quat_multiply_nb, quat_to_dcm_into_nb, quat_to_dcm_nb
+from ..attitude import (quat_conjugate_into_nb, quat_conjugate_nb, quat_multiply_into_nb, quat_multiply_nb,
+                        quat_to_dcm_into_nb, quat_to_dcm_nb)
 
 
 def gains_for(natural_frequency: float, damping: float, inertia: float) -> tuple[float, float]:
@@ -30,7 +31,7 @@ def gains_for(natural_frequency: float, damping: float, inertia: float) -> tuple
 
 
 @njit(cache=True)
-def tracking_torque_nb(
+def tracking_torque_into_nb(
     q: np.ndarray,
     omega_body: np.ndarray,
     q_d: np.ndarray,
@@ -39,9 +40,10 @@ def tracking_torque_nb(
     inertia: np.ndarray,
     k_omega: float,
     k_a: float,
-    max_slew_rate: float = 0.0,
-) -> np.ndarray:
-    """Commanded control torque [N m], body axes, of paper eq. (pluto).
+    max_slew_rate: float,
+    out: np.ndarray,
+) -> None:
+    """Commanded control torque [N m], body axes, of paper eq. (pluto), into ``out``.
 
     ``omega_d`` and ``omega_d_dot`` are the desired rate and its derivative in the desired
     frame; with both zero this is eq. (trackinglaw).
@@ -52,12 +54,15 @@ def tracking_torque_nb(
     Wie, Weiss & Arapostathis, J. Guid. 12(3), 1989). Small errors are unaffected, so the tracking
     loop keeps its designed bandwidth. Zero gives the paper's law exactly.
     """
-    dq = quat_multiply_nb(q, quat_conjugate_nb(q_d))  # A(dq) = A(q) A(q_d)^T = A_e
-    a_e = np.empty((3, 3))
+    # the closed loop calls this at every tick: its vectors in two blocks (a heap allocation costs
+    # about 30 ns), the arithmetic componentwise
+    quats = np.empty((2, 4))
+    vecs = np.empty((6, 3))
+    q_d_inv, dq = quats[0], quats[1]
+    a_e, w_d, acc_d, jw = vecs[:3], vecs[3], vecs[4], vecs[5]  # A_e, A_e omega_d, A_e omega_d', J omega
+    quat_conjugate_into_nb(q_d, q_d_inv)
+    quat_multiply_into_nb(q, q_d_inv, dq)  # A(dq) = A(q) A(q_d)^T = A_e
     quat_to_dcm_into_nb(dq, a_e)
-    # componentwise from here: the closed loop calls this at every tick
-    w_d = np.empty(3)  # A_e omega_d
-    acc_d = np.empty(3)  # A_e omega_d'
     for i in range(3):
         w_d[i] = a_e[i, 0] * omega_d[0] + a_e[i, 1] * omega_d[1] + a_e[i, 2] * omega_d[2]
         acc_d[i] = a_e[i, 0] * omega_d_dot[0] + a_e[i, 1] * omega_d_dot[1] + a_e[i, 2] * omega_d_dot[2]
@@ -72,8 +77,6 @@ def tracking_torque_nb(
     fy = acc_d[1] - (ez * w_d[0] - ex * w_d[2])
     fz = acc_d[2] - (ex * w_d[1] - ey * w_d[0])
     wx, wy, wz = omega_body[0], omega_body[1], omega_body[2]
-    jw = np.empty(3)
-    out = np.empty(3)
     for i in range(3):
         jw[i] = inertia[i, 0] * wx + inertia[i, 1] * wy + inertia[i, 2] * wz
     for i in range(3):
@@ -82,6 +85,23 @@ def tracking_torque_nb(
     out[0] += -k_omega * ex + gx - k_a * scale * dq[0]
     out[1] += -k_omega * ey + gy - k_a * scale * dq[1]
     out[2] += -k_omega * ez + gz - k_a * scale * dq[2]
+
+
+@njit(cache=True)
+def tracking_torque_nb(
+    q: np.ndarray,
+    omega_body: np.ndarray,
+    q_d: np.ndarray,
+    omega_d: np.ndarray,
+    omega_d_dot: np.ndarray,
+    inertia: np.ndarray,
+    k_omega: float,
+    k_a: float,
+    max_slew_rate: float = 0.0,
+) -> np.ndarray:
+    """:func:`tracking_torque_into_nb`, a new vector."""
+    out = np.empty(3)
+    tracking_torque_into_nb(q, omega_body, q_d, omega_d, omega_d_dot, inertia, k_omega, k_a, max_slew_rate, out)
     return out
 
 

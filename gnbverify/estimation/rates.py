@@ -66,39 +66,44 @@ def propagate_quat_nb(q: np.ndarray, omega_body: np.ndarray, dt: float) -> np.nd
 
 
 @njit(cache=True)
-def _xi_transpose_times_nb(q: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """``Xi(q)^T v`` for 4-vector ``v`` (paper eq. quat1): ``q4 v_v - q_v x v_v - v4 q_v``."""
-    out = np.empty(3)
+def _twice_xi_transpose_times_into_nb(q: np.ndarray, v: tuple, out: np.ndarray) -> None:
+    """``out = 2 Xi(q)^T v`` for the 4-vector ``v`` (paper eq. quat1): ``2 (q4 v_v - q_v x v_v - v4 q_v)``."""
     out[0] = q[3] * v[0] - (q[1] * v[2] - q[2] * v[1]) - v[3] * q[0]
     out[1] = q[3] * v[1] - (q[2] * v[0] - q[0] * v[2]) - v[3] * q[1]
     out[2] = q[3] * v[2] - (q[0] * v[1] - q[1] * v[0]) - v[3] * q[2]
-    return out
+    for i in range(3):
+        out[i] *= 2.0
 
 
 @njit(cache=True)
-def _aligned_nb(q_ref: np.ndarray, q: np.ndarray) -> np.ndarray:
-    """``q`` or ``-q``, whichever is on the same hemisphere as ``q_ref`` (q and -q are one attitude)."""
+def _hemisphere_sign_nb(q_ref: np.ndarray, q: np.ndarray) -> float:
+    """1 or -1: the sign that puts ``q`` on the hemisphere of ``q_ref`` (q and -q are one attitude)."""
     d = q_ref[0] * q[0] + q_ref[1] * q[1] + q_ref[2] * q[2] + q_ref[3] * q[3]
-    return q.copy() if d >= 0.0 else -q
+    return 1.0 if d >= 0.0 else -1.0
 
 
 # --------------------------------------------------------------------------- rate kernels
 
 
 @njit(cache=True)
-def rate_backward_quat_nb(q_prev: np.ndarray, q_curr: np.ndarray, dt: float) -> np.ndarray:
-    """Body rate at ``t_k`` from ``omega = 2 Xi(q_k)^T (q_k - q_{k-1}) / dt`` (paper eq. quat1 inverted).
+def rate_backward_quat_into_nb(q_prev: np.ndarray, q_curr: np.ndarray, dt: float, out: np.ndarray) -> None:
+    """Body rate at ``t_k`` from ``omega = 2 Xi(q_k)^T (q_k - q_{k-1}) / dt`` (paper eq. quat1
+    inverted), into ``out``.
 
     ``q_{k-1}`` is first put on the hemisphere of ``q_k``: differencing ``q`` against ``-q`` would
     produce a rate of order ``4/dt``. Causal; error O(dt) for varying rates (see module doc).
     """
-    qp = _aligned_nb(q_curr, q_prev)
-    dq = np.empty(4)
-    for i in range(4):
-        dq[i] = (q_curr[i] - qp[i]) / dt
-    out = _xi_transpose_times_nb(q_curr, dq)
-    for i in range(3):
-        out[i] *= 2.0
+    sp = _hemisphere_sign_nb(q_curr, q_prev)
+    dq = ((q_curr[0] - sp * q_prev[0]) / dt, (q_curr[1] - sp * q_prev[1]) / dt,
+          (q_curr[2] - sp * q_prev[2]) / dt, (q_curr[3] - sp * q_prev[3]) / dt)
+    _twice_xi_transpose_times_into_nb(q_curr, dq, out)
+
+
+@njit(cache=True)
+def rate_backward_quat_nb(q_prev: np.ndarray, q_curr: np.ndarray, dt: float) -> np.ndarray:
+    """:func:`rate_backward_quat_into_nb` into a new vector."""
+    out = np.empty(3)
+    rate_backward_quat_into_nb(q_prev, q_curr, dt, out)
     return out
 
 
@@ -108,14 +113,13 @@ def rate_central_quat_nb(q_prev: np.ndarray, q_curr: np.ndarray, q_next: np.ndar
 
     Both neighbours are put on the hemisphere of ``q_k`` first.
     """
-    qp = _aligned_nb(q_curr, q_prev)
-    qn = _aligned_nb(q_curr, q_next)
-    dq = np.empty(4)
-    for i in range(4):
-        dq[i] = (qn[i] - qp[i]) / (2.0 * dt)
-    out = _xi_transpose_times_nb(q_curr, dq)
-    for i in range(3):
-        out[i] *= 2.0
+    sp = _hemisphere_sign_nb(q_curr, q_prev)
+    sn = _hemisphere_sign_nb(q_curr, q_next)
+    h = 2.0 * dt
+    dq = ((sn * q_next[0] - sp * q_prev[0]) / h, (sn * q_next[1] - sp * q_prev[1]) / h,
+          (sn * q_next[2] - sp * q_prev[2]) / h, (sn * q_next[3] - sp * q_prev[3]) / h)
+    out = np.empty(3)
+    _twice_xi_transpose_times_into_nb(q_curr, dq, out)
     return out
 
 

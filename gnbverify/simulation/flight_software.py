@@ -63,10 +63,11 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-from ..attitude import cross3_into_nb, matvec3_into_nb, matvec_into_nb, quat_to_dcm_nb
-from ..control.detumble import bang_bang_bdot_nb, bdot_dipole_nb, detumble_dipole_nb
-from ..control.momentum import clip_dipole_nb, desat_dipole_cross_nb, desat_dipole_paper_nb, wheel_torque_command_nb
-from ..control.tracking import tracking_torque_nb
+from ..attitude import cross3_into_nb, matvec3_into_nb, matvec_into_nb, quat_to_dcm_into_nb
+from ..control.detumble import bang_bang_bdot_into_nb, bdot_dipole_into_nb, detumble_dipole_into_nb
+from ..control.momentum import (clip_dipole_into_nb, desat_dipole_cross_into_nb, desat_dipole_paper_into_nb,
+                                wheel_torque_command_into_nb)
+from ..control.tracking import tracking_torque_into_nb
 from ..dynamics.rigid_body import euler_rate_into_nb
 from ..dynamics.truth import ACTUATOR_COMMANDS, MAX_WHEELS
 from ..environment.igrf import igrf_field_eci_into_nb
@@ -82,7 +83,7 @@ from ..environment.tables import (
 from ..estimation.filters import lowpass_reset_nb, lowpass_step_into_nb
 from ..estimation.logic import determine_attitude_into_nb
 from ..estimation.mekf import mekf_predict_nb, mekf_update_nb
-from ..estimation.rates import rate_backward_quat_nb
+from ..estimation.rates import rate_backward_quat_into_nb
 from ..estimation.sources import Source
 from ..estimation.triad import triad_covariance_nb
 from ..estimation.wahba import quest_covariance_nb
@@ -285,6 +286,7 @@ FSW_WORK = np.dtype([
     ("r_meas", np.float64, (3, 3)),
     ("known_torque", np.float64, 3),
     ("w_raw", np.float64, 3),
+    ("w_dot", np.float64, 3),
     ("h_wheels_tach", np.float64, MAX_WHEELS),
     ("b_unit", np.float64, 3),
     ("b_dot", np.float64, 3),
@@ -292,13 +294,15 @@ FSW_WORK = np.dtype([
     ("j_omega", np.float64, 3),
     ("h_body", np.float64, 3),
     ("zero", np.float64, 3),
+    ("a_est", np.float64, (3, 3)),
 ], align=True)
 """The flight software's scratch for one tick (:func:`new_work`), kept so that a tick allocates
 almost nothing on the heap: the onboard references (position, velocity, Sun, field, the
 catalogue stars aberrated for the observer), the determined quaternion and its covariance, the
-torque the software knows it applied, the raw differenced rate, the wheel momenta, the field
-direction and its derivatives, the body momentum and a zero vector. Nothing in it survives a
-tick: every field is written before it is read."""
+torque the software knows it applied, the raw differenced rate and the propagated rate's
+derivative, the wheel momenta, the field direction and its derivatives, the body momentum, a
+zero vector and the estimate's attitude matrix. Nothing in it survives a tick: every field is
+written before it is read."""
 
 COMMANDS = ACTUATOR_COMMANDS
 """The actuator commands a tick writes, held until the next: the truth model's input record
@@ -339,9 +343,10 @@ def scheduled_target_nb(t: float, target_start: np.ndarray) -> int:
 
 
 @njit(cache=True)
-def boresight_error_nb(q: np.ndarray, boresight_body: np.ndarray, target_eci: np.ndarray) -> float:
-    """Angle [rad] between the body boresight at attitude ``q`` and a target direction."""
-    a = quat_to_dcm_nb(q)
+def boresight_error_nb(q: np.ndarray, boresight_body: np.ndarray, target_eci: np.ndarray, a: np.ndarray) -> float:
+    """Angle [rad] between the body boresight at attitude ``q`` and a target direction (``a``: a
+    3 x 3 scratch for the attitude matrix)."""
+    quat_to_dcm_into_nb(q, a)
     c = 0.0
     for i in range(3):
         c += (a[0, i] * boresight_body[0] + a[1, i] * boresight_body[1] + a[2, i] * boresight_body[2]) * target_eci[i]
@@ -401,7 +406,8 @@ def _estimate(fs, fp, onboard, q_meas, r_meas, src, mode, b_body, work):
     fs.mekf_on = False
     if measured:
         if fs.q_meas_prev_valid and fs.source_prev == src:
-            w_raw = rate_backward_quat_nb(fs.q_meas_prev.copy(), q_meas, dt)
+            w_raw = work.w_raw
+            rate_backward_quat_into_nb(fs.q_meas_prev, q_meas, dt, w_raw)
             if fp.rate_filter and (fs.rate_source != src or fs.rate_age > 2.0 * dt + 1e-9):
                 # a new source or a gap: the filter restarts on this difference (its memory holds
                 # another sensor's, or an old, rate)
@@ -427,13 +433,13 @@ def _estimate(fs, fp, onboard, q_meas, r_meas, src, mode, b_body, work):
             # known torque, so the loop does not keep pushing against a frozen rate estimate
             # (in detumbling the paper's "last rate estimate" is held: the magnetic torque is tiny
             # and an explicit Euler step of the gyroscopic term is unstable at tens of deg/s)
-            w = fs.omega_est.copy()
-            w_dot = np.empty(3)
+            w = fs.omega_est
+            w_dot = work.w_dot
             _known_torque_into(fs, fp, b_body, work.known_torque)
             euler_rate_into_nb(w, np.zeros(0), onboard.inertia, onboard.inertia_inv, np.zeros((3, 0)),
                                work.known_torque, np.zeros(0), w_dot)
-            for i in range(3):
-                fs.omega_est[i] = w[i] + dt * w_dot[i]
+            for i in range(3):  # w_dot is complete, so w may be updated in place
+                w[i] = w[i] + dt * w_dot[i]
     if src != Source.NONE:
         fs.q_est[:] = q_meas
         fs.estimate_valid = True
@@ -576,14 +582,14 @@ def flight_software_tick_nb(so, fs, fp, onboard, cmd, work) -> int:
         elif fs.waiting:
             fs.waiting = False
             reason = Reason.ESTIMATE_VALID
-        elif mode == Mode.TRACK and boresight_error_nb(q_est, fp.boresight_body,
-                                                       fp.target_eci[fs.target]) > fp.track_exit_angle:
+        elif mode == Mode.TRACK and boresight_error_nb(q_est, fp.boresight_body, fp.target_eci[fs.target],
+                                                       work.a_est) > fp.track_exit_angle:
             reason = _transition(fs, Mode.ACQUIRE, Reason.LOST)
         elif mode == Mode.ACQUIRE or mode == Mode.REPOINT:
             # on target by a measured star-tracker attitude only: TRIAD's degrees cannot tell
             # 0.5 deg, and a propagated attitude is dead reckoning
-            if src == Source.QUEST and boresight_error_nb(q_est, fp.boresight_body,
-                                                          fp.target_eci[fs.target]) < fp.track_enter_angle:
+            if src == Source.QUEST and boresight_error_nb(q_est, fp.boresight_body, fp.target_eci[fs.target],
+                                                          work.a_est) < fp.track_enter_angle:
                 fs.hold += dt
                 if fs.hold >= fp.track_enter_hold - 1e-9:
                     reason = _transition(fs, Mode.TRACK, Reason.ON_TARGET)
@@ -605,12 +611,12 @@ def flight_software_tick_nb(so, fs, fp, onboard, cmd, work) -> int:
             if not fs.waiting and fp.detumble_blind == DetumbleBlind.HOLD:
                 fs.dipole_demand[:] = 0.0
             elif _norm3(b_dot_smooth) >= fp.detumble_switch_rate:  # the smoothed one: noise spikes do not switch
-                fs.dipole_demand[:] = bang_bang_bdot_nb(b_dot, fp.dipole_max)
+                bang_bang_bdot_into_nb(b_dot, fp.dipole_max, fs.dipole_demand)
             else:
-                fs.dipole_demand[:] = bdot_dipole_nb(b_dot_smooth, b_body, fp.k_det)
+                bdot_dipole_into_nb(b_dot_smooth, b_body, fp.k_det, fs.dipole_demand)
         else:
-            fs.dipole_demand[:] = detumble_dipole_nb(w_est, b_body, b_dot, fp.k_det, fp.dipole_max,
-                                                     fp.detumble_switch_rate)
+            detumble_dipole_into_nb(w_est, b_body, b_dot, fp.k_det, fp.dipole_max, fp.detumble_switch_rate,
+                                    fs.dipole_demand)
     else:
         k = fs.target
         zero = work.zero
@@ -627,21 +633,19 @@ def flight_software_tick_nb(so, fs, fp, onboard, cmd, work) -> int:
         else:
             k_w = fp.k_omega if fine else fp.k_omega_coarse
             k_a = fp.k_a if fine else fp.k_a_coarse
-            torque = tracking_torque_nb(q_est, w_est, fp.q_desired[k], zero, zero, onboard.inertia, k_w, k_a,
-                                        fp.max_slew_rate)
-            fs.torque_cmd[:] = torque
-            tau = wheel_torque_command_nb(torque, w_est, h_wheels, onboard.wheel_axes, onboard.wheel_axes_pinv)
-            for j in range(nw):
-                cmd.wheel_torque[j] = tau[j]
+            tracking_torque_into_nb(q_est, w_est, fp.q_desired[k], zero, zero, onboard.inertia, k_w, k_a,
+                                    fp.max_slew_rate, fs.torque_cmd)
+            wheel_torque_command_into_nb(fs.torque_cmd, w_est, h_wheels, onboard.wheel_axes, onboard.wheel_axes_pinv,
+                                         cmd.wheel_torque[:nw])
         h_body = work.h_body
         matvec_into_nb(onboard.wheel_axes, h_wheels, h_body)
         if fp.desaturation == Desaturation.CROSS_PRODUCT:
-            fs.dipole_demand[:] = desat_dipole_cross_nb(h_body, b_body, fp.desaturation_gain)
+            desat_dipole_cross_into_nb(h_body, b_body, fp.desaturation_gain, fs.dipole_demand)
         elif fp.desaturation == Desaturation.PAPER:
-            fs.dipole_demand[:] = desat_dipole_paper_nb(h_body, b_body, fp.wheel_torque_max)
+            desat_dipole_paper_into_nb(h_body, b_body, fp.wheel_torque_max, fs.dipole_demand)
         else:
             fs.dipole_demand[:] = 0.0
-    fs.dipole_cmd[:] = clip_dipole_nb(fs.dipole_demand, fp.dipole_max)
+    clip_dipole_into_nb(fs.dipole_demand, fp.dipole_max, fs.dipole_cmd)
     cmd.dipole[:] = fs.dipole_cmd
     cmd.dipole_on_fraction = fp.dipole_on_fraction
     return reason
