@@ -124,22 +124,6 @@ def unit_from_to_into_nb(origin: np.ndarray, target: np.ndarray, out: np.ndarray
 
 
 @njit(cache=True)
-def unit_from_to_nb(origin: np.ndarray, target: np.ndarray) -> np.ndarray:
-    """``(target - origin) / |target - origin|``, a new vector (:func:`unit_from_to_into_nb`)."""
-    out = np.empty(3)
-    unit_from_to_into_nb(origin, target, out)
-    return out
-
-
-@njit(cache=True)
-def _unit_from_to_into_nb(origin: np.ndarray, target: np.ndarray, out: np.ndarray) -> None:
-    """:func:`unit_from_to_nb` into ``out``, with the same arithmetic."""
-    dx, dy, dz = target[0] - origin[0], target[1] - origin[1], target[2] - origin[2]
-    n = np.sqrt(dx * dx + dy * dy + dz * dz)
-    out[0], out[1], out[2] = dx / n, dy / n, dz / n
-
-
-@njit(cache=True)
 def truth_at_tick_nb(t: float, state: np.ndarray, truth: Truth, out: np.void) -> None:
     """Fill the :data:`TRUTH_AT_TICK` record ``out`` at time ``t`` from the true ``state``."""
     r = state[I_R : I_R + 3]
@@ -151,8 +135,8 @@ def truth_at_tick_nb(t: float, state: np.ndarray, truth: Truth, out: np.void) ->
     moon_eci = np.empty(3)
     sun_eci_into_nb(eph, t, out.sun_eci)
     moon_eci_into_nb(eph, t, moon_eci)
-    _unit_from_to_into_nb(r, out.sun_eci, out.sun_dir)
-    _unit_from_to_into_nb(r, moon_eci, out.moon_dir)
+    unit_from_to_into_nb(r, out.sun_eci, out.sun_dir)
+    unit_from_to_into_nb(r, moon_eci, out.moon_dir)
     out.illumination = illumination_nb(r, out.sun_eci, (truth.flags >> SHADOW_SHIFT) & 3)
     field_eci_nb(t, r, truth.params, eph, out.b_eci)
 
