@@ -17,6 +17,13 @@ Attitude enters the surface forces as the ECI-to-body attitude matrix ``A`` (``b
 r_eci``, M&C eq. 2.125); the facets are the spacecraft's outward unit normals ``(n, 3)``,
 areas ``(n,)`` [m^2] and centres of pressure ``(n, 3)`` [m] in body axes (see
 :class:`gnbverify.spacecraft.Spacecraft`).
+
+The functions that take the ephemeris and atmosphere tables (:func:`orbit_acceleration_into_nb`,
+:func:`surface_acceleration_into_nb`, :func:`atmosphere_density_nb`) are inlined into their
+callers (``inline="always"``, as the table look-ups of :mod:`gnbverify.environment.tables`): a
+compiled call that receives the tables updates the reference counts of their four arrays on
+entry and exit (atomic operations), which made up ~0.13 us of the truth derivative's 0.23 us with
+every model off (``benchmarks/README.md``, "The truth derivative's fixed cost").
 """
 
 from __future__ import annotations
@@ -189,7 +196,7 @@ def density_nb(r_eci: np.ndarray) -> float:
     return exponential_density_nb(altitude_nb(r_eci))
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def atmosphere_density_nb(r_eci: np.ndarray, atm: AtmosphereTable) -> float:
     """Atmospheric density [kg/m^3] at ``r_eci`` from ``atm`` at :func:`altitude_nb` (the
     exponential model for an empty table)."""
@@ -275,7 +282,7 @@ def srp_pressure_nb(r_eci: np.ndarray, sun_eci: np.ndarray, shadow_model: int) -
     return illumination_nb(r_eci, sun_eci, shadow_model) * SOLAR_PRESSURE_1AU * AU * AU / (dx * dx + dy * dy + dz * dz)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def surface_acceleration_into_nb(t, r_eci, v_eci, a_body_eci, flags, params, eph, atm, surf, work, out):
     """Drag plus SRP acceleration [m/s^2], ECI, of the spacecraft's facets at the attitude
     ``a_body_eci`` (``b = A r``), into ``out``; their forces, torques, the Sun direction, the
@@ -344,7 +351,7 @@ def surface_acceleration_into_nb(t, r_eci, v_eci, a_body_eci, flags, params, eph
     matvec3_t_into_nb(a_body_eci, f, 1.0 / params.mass, out)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def orbit_acceleration_into_nb(t, r_eci, v_eci, a_body_eci, flags, params, eph, atm, surf, work, out):
     """The perturbed two-body acceleration ``r''`` [m/s^2], ECI, of paper eq. 2bp, into ``out``.
 
