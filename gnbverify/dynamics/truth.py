@@ -312,17 +312,22 @@ def derivative_nb(t, y, flags, params, eph, atm, dy, diags, works):
 def true_dipole_into_nb(cmd_dipole, params, out):
     """The dipole the torquers produce [A m^2] for a command: clipped per axis to
     ``dipole_max`` (the drive's limit), then through the coils' dipole matrix (scale factors and
-    misalignment, :data:`TRUTH_PARAMS`), into ``out``."""
-    clipped = np.empty(3)
-    dipole_limited_into_nb(cmd_dipole, params.dipole_max, clipped)
+    misalignment, :data:`TRUTH_PARAMS`), into ``out`` (not ``cmd_dipole`` itself)."""
+    dipole_limited_into_nb(cmd_dipole, params.dipole_max, out)
+    c0 = out[0]  # the clipped command, read before ``out`` is overwritten (no work array to allocate)
+    c1 = out[1]
+    c2 = out[2]
     m = params.dipole_matrix
     for i in range(3):
-        out[i] = m[i, 0] * clipped[0] + m[i, 1] * clipped[1] + m[i, 2] * clipped[2]
+        out[i] = m[i, 0] * c0 + m[i, 1] * c1 + m[i, 2] * c2
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def field_eci_nb(t, r_eci, params, eph, out):
-    """The truth's geomagnetic field [T], J2000 axes, at ``r_eci`` and ``t`` (``params.field``)."""
+    """The truth's geomagnetic field [T], J2000 axes, at ``r_eci`` and ``t`` (``params.field``).
+
+    Inlined, as every kernel that receives the ephemeris tables (:mod:`gnbverify.environment.tables`).
+    """
     igrf_field_eci_into_nb(r_eci, gmst_nb(eph, t), params.field, out)
 
 
