@@ -10,7 +10,8 @@ is then timed alone over the recorded ticks in a compiled loop (no Python per ti
 * ``flight software``: :func:`~gnbverify.simulation.flight_software.flight_software_tick_nb` on
   the recorded sensor records, from the power-on state (the same sequence of ticks);
 * ``observer``: :func:`~gnbverify.simulation.closed_loop.observe_nb`;
-* ``truth``: :func:`~gnbverify.dynamics.truth.integrate_nb` from each recorded state;
+* ``truth``: :func:`~gnbverify.dynamics.truth.integrate_with_scratch_nb` from each recorded state
+  (one scratch, as the loop);
 * ``log rows``: :func:`~gnbverify.simulation.closed_loop.log_row_nb` at the case's log step;
 * ``whole loop``: :func:`~gnbverify.simulation.run.run_case`.
 
@@ -30,7 +31,7 @@ import numpy as np
 from numba import njit
 
 from gnbverify.config.scenario import load_scenario_file
-from gnbverify.dynamics.truth import integrate_nb
+from gnbverify.dynamics.truth import integrate_with_scratch_nb, truth_scratch_nb
 from gnbverify.execution.harness import load_configuration
 from gnbverify.execution.plan import make_case
 from gnbverify.simulation import closed_loop as cl
@@ -46,6 +47,7 @@ ROOT = Path(__file__).resolve().parents[1]
 def _record(state, truth, sensors, noise, fsw, mission, log, n, states, senses, cmds, fss):
     fs = fsw.state[0]
     cmd = fsw.commands[0]
+    scratch = truth_scratch_nb(state.shape[0])
     for k in range(n):
         t = k * truth.dt_fsw
         states[k, :] = state
@@ -54,8 +56,8 @@ def _record(state, truth, sensors, noise, fsw, mission, log, n, states, senses, 
         flight_software_tick_nb(senses[k], fs, fsw.params, fsw.onboard, cmd)
         cmds[k] = cmd
         cl.observe_nb(t, state, truth, sensors, fs, cmd, mission, log.peaks, log.hold)
-        integrate_nb(state, t, truth.dt[fs.mode], truth.n_sub[fs.mode], cmd, truth.flags, truth.params, truth.eph,
-                     truth.atm)
+        integrate_with_scratch_nb(state, t, truth.dt[fs.mode], truth.n_sub[fs.mode], cmd, truth.flags, truth.params,
+                                  truth.eph, truth.atm, scratch)
 
 
 @njit
@@ -81,11 +83,12 @@ def _observer(states, truth, sensors, fss, cmds, mission, log, n):
 @njit
 def _truth(states, truth, cmds, fss, n):
     s = states[0].copy()
+    scratch = truth_scratch_nb(s.shape[0])
     for k in range(n):
         s[:] = states[k]
         m = fss[k].mode
-        integrate_nb(s, k * truth.dt_fsw, truth.dt[m], truth.n_sub[m], cmds[k], truth.flags, truth.params, truth.eph,
-                     truth.atm)
+        integrate_with_scratch_nb(s, k * truth.dt_fsw, truth.dt[m], truth.n_sub[m], cmds[k], truth.flags, truth.params,
+                                  truth.eph, truth.atm, scratch)
 
 
 @njit

@@ -35,6 +35,7 @@ from __future__ import annotations
 import enum
 import warnings
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
@@ -349,24 +350,54 @@ def _limit_commands_nb(state, cmd, dt, params, work):
         work.dipole[i] *= cmd.dipole_on_fraction
 
 
+class TruthScratch(NamedTuple):
+    """Work arrays of :func:`integrate_with_scratch_nb` (:func:`truth_scratch_nb`), owned by the caller
+    so that a loop calling the integrator once per tick allocates them once. Every entry a call
+    reads it has written first in the same call: a reused scratch gives the same result as a new one."""
+
+    stages: np.ndarray
+    """``(5, n)``: the RK4 stage derivatives k1..k4 and the stage state, for a state of length n."""
+    diags: np.ndarray
+    """One-element :data:`DIAGNOSTICS` array: what the derivative applied (not read by the integrator)."""
+    works: np.ndarray
+    """One-element :data:`_WORK` array: the derivative's scratch record."""
+
+
+@njit(cache=True)
+def truth_scratch_nb(n_state):
+    """A :class:`TruthScratch` for a state vector of length ``n_state``."""
+    return TruthScratch(np.empty((5, n_state)), np.zeros(1, dtype=DIAGNOSTICS), np.zeros(1, dtype=_WORK))
+
+
 @njit(cache=True)
 def integrate_nb(state, t0, dt, n_steps, cmd, flags, params, eph, atm):
     """Advance ``state`` in place by ``n_steps`` RK4 steps of ``dt`` from ``t0``; returns the end time.
+
+    :func:`integrate_with_scratch_nb` with a new scratch (three allocations per call; a loop
+    calling once per tick passes its own scratch to that function instead).
+    """
+    return integrate_with_scratch_nb(state, t0, dt, n_steps, cmd, flags, params, eph, atm,
+                                     truth_scratch_nb(state.shape[0]))
+
+
+@njit(cache=True)
+def integrate_with_scratch_nb(state, t0, dt, n_steps, cmd, flags, params, eph, atm, scratch):
+    """:func:`integrate_nb` in the caller's work arrays ``scratch`` (:class:`TruthScratch`, for this state's length).
 
     The commands (an :data:`ACTUATOR_COMMANDS` record) are held over the call (zero-order hold)
     and limited as the hardware does (module docstring); the wheel limit is re-evaluated at the
     start of every step. The quaternion is renormalised after every step.
     """
     n = state.shape[0]
-    stages = np.empty((5, n))
+    stages = scratch.stages
     k1 = stages[0]
     k2 = stages[1]
     k3 = stages[2]
     k4 = stages[3]
     ytmp = stages[4]
-    diags = np.zeros(1, dtype=DIAGNOSTICS)
-    scratch = np.zeros(1, dtype=_WORK)
-    work = scratch[0]  # valid while `scratch` is used below (every step passes it on)
+    diags = scratch.diags
+    works = scratch.works
+    work = works[0]  # valid while the caller holds `scratch`
     _limit_commands_nb(state, cmd, dt, params, work)
     fl = flags
     if work.dipole[0] != 0.0 or work.dipole[1] != 0.0 or work.dipole[2] != 0.0:
@@ -392,22 +423,22 @@ def integrate_nb(state, t0, dt, n_steps, cmd, flags, params, eph, atm):
             field_eci_nb(t + dt, work.r_end, params, eph, work.b_end)
             for i in range(3):
                 work.b_eci[i] = work.b_start[i]
-        derivative_nb(t, state, fl, params, eph, atm, k1, diags, scratch)
+        derivative_nb(t, state, fl, params, eph, atm, k1, diags, works)
         for i in range(n):
             ytmp[i] = state[i] + half * k1[i]
         if field:
             for i in range(3):
                 work.b_eci[i] = 0.5 * (work.b_start[i] + work.b_end[i])
-        derivative_nb(t + half, ytmp, fl, params, eph, atm, k2, diags, scratch)
+        derivative_nb(t + half, ytmp, fl, params, eph, atm, k2, diags, works)
         for i in range(n):
             ytmp[i] = state[i] + half * k2[i]
-        derivative_nb(t + half, ytmp, fl, params, eph, atm, k3, diags, scratch)
+        derivative_nb(t + half, ytmp, fl, params, eph, atm, k3, diags, works)
         for i in range(n):
             ytmp[i] = state[i] + dt * k3[i]
         if field:
             for i in range(3):
                 work.b_eci[i] = work.b_end[i]
-        derivative_nb(t + dt, ytmp, fl, params, eph, atm, k4, diags, scratch)
+        derivative_nb(t + dt, ytmp, fl, params, eph, atm, k4, diags, works)
         for i in range(n):
             state[i] += dt / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i])
         qn = np.sqrt(state[I_Q] ** 2 + state[I_Q + 1] ** 2 + state[I_Q + 2] ** 2 + state[I_Q + 3] ** 2)

@@ -30,8 +30,8 @@ from numba import njit
 
 from ..attitude import dot3_nb, matvec3_nb, quat_error_angle_nb, quat_error_rotvec_nb, quat_to_dcm_nb
 from ..constants import R_EARTH
-from ..dynamics.truth import (DIAGNOSTICS, I_H, I_Q, I_R, I_W, MAX_WHEELS, diagnostics_nb, integrate_nb,
-                              true_dipole_into_nb)
+from ..dynamics.truth import (DIAGNOSTICS, I_H, I_Q, I_R, I_W, MAX_WHEELS, diagnostics_nb,
+                              integrate_with_scratch_nb, true_dipole_into_nb, truth_scratch_nb)
 from ..environment.tables import sun_eci_into_nb
 from ..estimation.sources import Source
 from ..orbit.accelerations import SHADOW_SHIFT, illumination_nb
@@ -349,6 +349,7 @@ def run_closed_loop_nb(state, truth, sensors, noise, fsw, mission, log, k0, k1):
     # the sensor record is taken out of its array at every use: a record does not keep the array
     # numba made for it alive
     sensed = np.zeros(1, dtype=SENSOR_OUTPUTS)
+    scratch = truth_scratch_nb(state.shape[0])  # the integrator's work arrays, reused by every tick
     dt_fsw = truth.dt_fsw
     for k in range(k0, k1):
         t = k * dt_fsw
@@ -368,8 +369,8 @@ def run_closed_loop_nb(state, truth, sensors, noise, fsw, mission, log, k0, k1):
             log_row_nb(log.rows[counts.rows], state, truth, sensors, sensed[0], fs, cmd, mission, log.hold)
             counts.rows += 1
         # the truth step of the mode the tick left the software in (it changes only here, at a tick)
-        integrate_nb(state, t, truth.dt[fs.mode], truth.n_sub[fs.mode], cmd, truth.flags, truth.params, truth.eph,
-                     truth.atm)
+        integrate_with_scratch_nb(state, t, truth.dt[fs.mode], truth.n_sub[fs.mode], cmd, truth.flags, truth.params,
+                                  truth.eph, truth.atm, scratch)
 
 
 def column_names(field: LogField, n_wheels: int) -> list[str]:
