@@ -26,13 +26,15 @@ from numba import njit
 from ..attitude import quat_to_dcm
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def euler_rate_into_nb(omega, h_wheels, inertia, inertia_inv, axes, torque_body, wheel_torque, out):
     """Body angular acceleration ``omega'`` [rad/s^2] from Euler's equations with wheels, into ``out``.
 
     ``J omega' = (J omega + A_w h) x omega + L - A_w tau_w`` (paper eqs. euler, pp; see module
     docstring). ``torque_body`` is the sum of disturbance and external control torques [N m],
     ``wheel_torque`` the N motor torques on the rotors [N m], ``axes`` the 3 x N matrix ``A_w``.
+    Inlined into its callers: the call with its eight array arguments cost about as much as the
+    arithmetic (~15 ns per truth derivative, ``benchmarks/README.md``).
     """
     wx = omega[0]
     wy = omega[1]
