@@ -1,9 +1,13 @@
 """Speed of the coupled truth integrator: simulated seconds per wall-clock second, one core.
 
 Run: ``python benchmarks/bench_truth.py``. Warms up (compiles or loads the numba cache) first,
-then times, for each model set, (1) one long ``integrate_nb`` call and (2) the closed-loop
-pattern: a numba loop calling ``integrate_nb`` for 1 s chunks (10 steps of 0.1 s) with new
-commands each chunk, as the flight software will. Best of three repetitions.
+then times, for each model set, best of three repetitions:
+
+1. one long ``integrate_nb`` call at 0.1 s;
+2. the closed-loop pattern: a numba loop calling ``integrate_with_scratch_nb`` once per 1 s tick
+   with a new magnetorquer command every tick and one scratch for the whole run, as
+   :func:`~gnbverify.simulation.closed_loop.run_closed_loop_nb` does: 10 steps of 0.1 s (the
+   step while detumbling) and 2 steps of 0.5 s (the default step), the latter also in us per tick.
 """
 
 from __future__ import annotations
@@ -13,7 +17,8 @@ import time
 import numpy as np
 from numba import njit
 
-from gnbverify.dynamics.truth import TruthModel, TruthOptions, actuator_commands, integrate_nb
+from gnbverify.dynamics.truth import (TruthModel, TruthOptions, actuator_commands, integrate_nb,
+                                      integrate_with_scratch_nb, truth_scratch_nb)
 from gnbverify.orbit.elements import brite_orbit_elements, elements_to_state
 
 EPOCH = "2025-03-01T00:00:00"
@@ -22,12 +27,13 @@ SIM_SECONDS = 20_000.0
 
 
 @njit
-def _chunked(state, n_chunks, steps, dt, cmd, flags, params, eph, atm):
-    """Closed-loop pattern: one integrate_nb call per 1 s tick, commands changing every tick."""
+def _ticks(state, n_ticks, steps, dt, cmd, flags, params, eph, atm):
+    """Closed-loop pattern: one integrator call per 1 s tick, commands changing every tick."""
+    scratch = truth_scratch_nb(state.shape[0])
     t = 0.0
-    for k in range(n_chunks):
+    for k in range(n_ticks):
         cmd.dipole[0] = 0.01 * np.sin(1e-3 * k)
-        t = integrate_nb(state, t, dt, steps, cmd, flags, params, eph, atm)
+        t = integrate_with_scratch_nb(state, t, dt, steps, cmd, flags, params, eph, atm, scratch)
     return t
 
 
@@ -53,19 +59,23 @@ def main() -> None:
         "all models (J2, drag, SRP, Moon; GG, drag, SRP, residual-dipole torques; MTQ)": TruthOptions(),
     }
     n_steps = int(SIM_SECONDS / DT)
+    n_ticks = int(SIM_SECONDS)
     rows = []
     for name, opts in cases.items():
         tm, s0, cmd = _case(opts)
+        args = (tm.flags, tm.params, tm.eph, tm.atm)
         # warm-up: compile / load from cache
-        integrate_nb(s0.copy(), 0.0, DT, 10, cmd, tm.flags, tm.params, tm.eph, tm.atm)
-        _chunked(s0.copy(), 2, 10, DT, cmd.copy(), tm.flags, tm.params, tm.eph, tm.atm)
-        long_call = _time(lambda: integrate_nb(s0.copy(), 0.0, DT, n_steps, cmd, tm.flags, tm.params, tm.eph, tm.atm))
-        chunked = _time(lambda: _chunked(s0.copy(), int(SIM_SECONDS), 10, DT, cmd.copy(), tm.flags, tm.params, tm.eph, tm.atm))
-        rows.append((name, SIM_SECONDS / long_call, SIM_SECONDS / chunked, n_steps / long_call))
-    print(f"truth integrator, RK4 dt = {DT} s, {SIM_SECONDS:.0f} simulated s per run, best of 3")
-    print(f"{'model set':<80} {'sim s/wall s':>13} {'(1 s chunks)':>13} {'RK4 steps/s':>12}")
-    for name, a, b, c in rows:
-        print(f"{name:<80} {a:>13,.0f} {b:>13,.0f} {c:>12,.0f}")
+        integrate_nb(s0.copy(), 0.0, DT, 10, cmd, *args)
+        _ticks(s0.copy(), 2, 10, DT, cmd.copy(), *args)
+        long_call = _time(lambda: integrate_nb(s0.copy(), 0.0, DT, n_steps, cmd, *args))
+        ticks_fine = _time(lambda: _ticks(s0.copy(), n_ticks, 10, DT, cmd.copy(), *args))
+        ticks_default = _time(lambda: _ticks(s0.copy(), n_ticks, 2, 0.5, cmd.copy(), *args))
+        rows.append((name, SIM_SECONDS / long_call, SIM_SECONDS / ticks_fine, SIM_SECONDS / ticks_default,
+                     ticks_default / n_ticks * 1e6))
+    print(f"truth integrator, {SIM_SECONDS:.0f} simulated s per run, best of 3")
+    print(f"{'model set':<80} {'one call':>10} {'10 x 0.1 s':>11} {'2 x 0.5 s':>10} {'us/tick':>8}")
+    for name, a, b, c, d in rows:
+        print(f"{name:<80} {a:>10,.0f} {b:>11,.0f} {c:>10,.0f} {d:>8.2f}")
 
 
 if __name__ == "__main__":
