@@ -223,6 +223,34 @@ def test_propagate_equals_chunked_steps():
     assert res.t[-1] == pytest.approx(t) and res.r_eci.shape == (11, 3)
 
 
+def test_a_reused_scratch_changes_no_result():
+    """The closed loop's integrator reads nothing a previous call left in its scratch: one scratch
+    filled with NaN and reused over ticks whose commands, steps and hence models change (the
+    magnetorquer torque, and with it the field, on and off; the residual dipole's off, so the field
+    is needed only while the torquers are on) gives bit for bit the trajectory of ``integrate_nb``,
+    which makes new work arrays at every call."""
+    from gnbverify.dynamics.truth import integrate_nb, integrate_with_scratch_nb, truth_scratch_nb
+
+    tm = TruthModel(EPOCH, 100.0, options=TruthOptions(magnetic_torque=False))
+    scratch = truth_scratch_nb(tm.state_size)
+    scratch.stages[:] = np.nan
+    for record in (scratch.diags, scratch.works):
+        for name in record.dtype.names:
+            record[name] = np.nan
+    a = _state(tm, h=[0.001, 0.0, -0.002])
+    b = a.copy()
+    t = 0.0
+    for k in range(12):
+        cmd = truth_records.actuator_commands([2e-4 * (-1) ** k, 1e-4, 0.0], [0.05, -0.02, 0.0] if k % 3 else None)
+        dt, n = (0.5, 2) if k % 2 else (0.1, 10)
+        ta = integrate_nb(a, t, dt, n, cmd, tm.flags, tm.params, tm.eph, tm.atm)
+        tb = integrate_with_scratch_nb(b, t, dt, n, cmd, tm.flags, tm.params, tm.eph, tm.atm, scratch)
+        assert ta == tb
+        np.testing.assert_array_equal(a, b)
+        t = float(k + 1)
+    assert np.all(np.isfinite(b))
+
+
 def test_initial_state_layout():
     s = initial_state([1, 2, 3], [4, 5, 6], [0, 0, 0, 2], [7, 8, 9], [10, 11])
     np.testing.assert_array_equal(s, [1, 2, 3, 4, 5, 6, 0, 0, 0, 1, 7, 8, 9, 10, 11])

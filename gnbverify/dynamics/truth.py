@@ -220,9 +220,9 @@ def derivative_nb(t, y, flags, params, eph, atm, dy, diags, works):
 
     The limited actuator outputs are ``work.tau`` (wheel motor torques) and ``work.dipole``, the
     geomagnetic field in ECI at the stage is ``work.b_eci`` (:func:`field_eci_nb`, once per step
-    in :func:`integrate_nb`); ``diag`` receives what was applied (:data:`DIAGNOSTICS`), ``params`` is a :data:`TRUTH_PARAMS`
-    record, ``eph`` the tabulated ephemerides and ``atm`` the atmosphere
-    (:class:`~gnbverify.orbit.accelerations.AtmosphereTable`).
+    in :func:`integrate_with_scratch_nb`); ``diag`` receives what was applied (:data:`DIAGNOSTICS`),
+    ``params`` is a :data:`TRUTH_PARAMS` record, ``eph`` the tabulated ephemerides and ``atm`` the
+    atmosphere (:class:`~gnbverify.orbit.accelerations.AtmosphereTable`).
     """
     diag = diags[0]
     work = works[0]
@@ -648,7 +648,7 @@ class TruthModel:
 
     Owns the kernel inputs: ``flags``, ``params`` (a :data:`TRUTH_PARAMS` record) and ``eph`` (the
     tabulated ephemerides, module docstring), which a compiled closed loop passes straight to
-    :func:`integrate_nb` / :func:`diagnostics_nb`. The inertia in Euler's equations is the platform
+    :func:`integrate_with_scratch_nb` / :func:`diagnostics_nb`. The inertia in Euler's equations is the platform
     inertia :func:`~gnbverify.dynamics.rigid_body.platform_inertia` (``inertia_body``).
     """
 
