@@ -17,7 +17,7 @@ import time
 import numpy as np
 from numba import njit
 
-from gnbverify.dynamics.truth import (TruthModel, TruthOptions, actuator_commands, integrate_nb,
+from gnbverify.dynamics.truth import (I_R, TruthModel, TruthOptions, actuator_commands, field_eci_nb, integrate_nb,
                                       integrate_with_scratch_nb, truth_scratch_nb)
 from gnbverify.orbit.elements import brite_orbit_elements, elements_to_state
 
@@ -30,10 +30,12 @@ SIM_SECONDS = 20_000.0
 def _ticks(state, n_ticks, steps, dt, cmd, flags, params, eph, atm):
     """Closed-loop pattern: one integrator call per 1 s tick, commands changing every tick."""
     scratch = truth_scratch_nb(state.shape[0])
+    b_start = np.empty(3)
     t = 0.0
     for k in range(n_ticks):
         cmd.dipole[0] = 0.01 * np.sin(1e-3 * k)
-        t = integrate_with_scratch_nb(state, t, dt, steps, cmd, flags, params, eph, atm, scratch)
+        field_eci_nb(t, state[I_R : I_R + 3], params, eph, b_start)  # the loop has it from the magnetometer's truth
+        t = integrate_with_scratch_nb(state, t, dt, steps, cmd, flags, params, eph, atm, scratch, b_start)
     return t
 
 

@@ -61,7 +61,7 @@ def _record(state, truth, sensors, noise, fsw, mission, log, n, states, at_ticks
         cmds[k] = cmd
         cl.observe_nb(t, state, at_ticks[k], truth, sensors, fs, cmd, mission, log.peaks, log.hold)
         integrate_with_scratch_nb(state, t, truth.dt[fs.mode], truth.n_sub[fs.mode], cmd, truth.flags, truth.params,
-                                  truth.eph, truth.atm, scratch)
+                                  truth.eph, truth.atm, scratch, at_ticks[k].b_eci)
 
 
 @njit
@@ -93,14 +93,14 @@ def _observer(states, at_ticks, truth, sensors, fss, cmds, mission, log, n):
 
 
 @njit
-def _truth(states, truth, cmds, fss, n):
+def _truth(states, at_ticks, truth, cmds, fss, n):
     s = states[0].copy()
     scratch = truth_scratch_nb(s.shape[0])
     for k in range(n):
         s[:] = states[k]
         m = fss[k].mode
         integrate_with_scratch_nb(s, k * truth.dt_fsw, truth.dt[m], truth.n_sub[m], cmds[k], truth.flags, truth.params,
-                                  truth.eph, truth.atm, scratch)
+                                  truth.eph, truth.atm, scratch, at_ticks[k].b_eci)
 
 
 @njit
@@ -147,7 +147,7 @@ def main() -> None:
         "sense": lambda: _sense(states, at_ticks, case.truth, case.sensors, case.noise, cmds, out, n),
         "flight software": lambda: _flight_software(senses, software(), n),
         "observer": lambda: _observer(states, at_ticks, case.truth, case.sensors, fss, cmds, case.mission, lg, n),
-        "truth": lambda: _truth(states, case.truth, cmds, fss, n),
+        "truth": lambda: _truth(states, at_ticks, case.truth, cmds, fss, n),
         "log rows": lambda: _log_rows(rows, states, at_ticks, case.truth, case.sensors, senses, fss, cmds, case.mission,
                                       lg, n, case.log_every),
         "whole loop": lambda: run_case(case),

@@ -229,7 +229,7 @@ def test_a_reused_scratch_changes_no_result():
     magnetorquer torque, and with it the field, on and off; the residual dipole's off, so the field
     is needed only while the torquers are on) gives bit for bit the trajectory of ``integrate_nb``,
     which makes new work arrays at every call."""
-    from gnbverify.dynamics.truth import integrate_nb, integrate_with_scratch_nb, truth_scratch_nb
+    from gnbverify.dynamics.truth import field_eci_nb, integrate_nb, integrate_with_scratch_nb, truth_scratch_nb
 
     tm = TruthModel(EPOCH, 100.0, options=TruthOptions(magnetic_torque=False))
     scratch = truth_scratch_nb(tm.state_size)
@@ -244,7 +244,9 @@ def test_a_reused_scratch_changes_no_result():
         cmd = truth_records.actuator_commands([2e-4 * (-1) ** k, 1e-4, 0.0], [0.05, -0.02, 0.0] if k % 3 else None)
         dt, n = (0.5, 2) if k % 2 else (0.1, 10)
         ta = integrate_nb(a, t, dt, n, cmd, tm.flags, tm.params, tm.eph, tm.atm)
-        tb = integrate_with_scratch_nb(b, t, dt, n, cmd, tm.flags, tm.params, tm.eph, tm.atm, scratch)
+        b_start = np.empty(3)
+        field_eci_nb(t, b[:3], tm.params, tm.eph, b_start)
+        tb = integrate_with_scratch_nb(b, t, dt, n, cmd, tm.flags, tm.params, tm.eph, tm.atm, scratch, b_start)
         assert ta == tb
         np.testing.assert_array_equal(a, b)
         t = float(k + 1)

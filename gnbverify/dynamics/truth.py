@@ -376,17 +376,22 @@ def integrate_nb(state, t0, dt, n_steps, cmd, flags, params, eph, atm):
     :func:`integrate_with_scratch_nb` with a new scratch (three allocations per call; a loop
     calling once per tick passes its own scratch to that function instead).
     """
+    b_start = np.empty(3)
+    field_eci_nb(t0, state[I_R : I_R + 3], params, eph, b_start)
     return integrate_with_scratch_nb(state, t0, dt, n_steps, cmd, flags, params, eph, atm,
-                                     truth_scratch_nb(state.shape[0]))
+                                     truth_scratch_nb(state.shape[0]), b_start)
 
 
 @njit(cache=True)
-def integrate_with_scratch_nb(state, t0, dt, n_steps, cmd, flags, params, eph, atm, scratch):
+def integrate_with_scratch_nb(state, t0, dt, n_steps, cmd, flags, params, eph, atm, scratch, b_start_eci):
     """:func:`integrate_nb` in the caller's work arrays ``scratch`` (:class:`TruthScratch`, for this state's length).
 
     The commands (an :data:`ACTUATOR_COMMANDS` record) are held over the call (zero-order hold)
     and limited as the hardware does (module docstring); the wheel limit is re-evaluated at the
-    start of every step. The quaternion is renormalised after every step.
+    start of every step. The quaternion is renormalised after every step. ``b_start_eci`` is the
+    field at ``t0`` at the state's position (:func:`field_eci_nb`), which the caller has already
+    evaluated (the closed loop, for the magnetometer: :func:`~gnbverify.simulation.sensing.truth_at_tick_nb`);
+    it is read only when a magnetic torque acts.
     """
     n = state.shape[0]
     stages = scratch.stages
@@ -407,8 +412,7 @@ def integrate_with_scratch_nb(state, t0, dt, n_steps, cmd, flags, params, eph, a
     field = fl & (FLAG_MAG_TORQUE | _FLAG_MTQ)
     if field:
         for i in range(3):
-            work.r_end[i] = state[I_R + i]
-        field_eci_nb(t, work.r_end, params, eph, work.b_end)
+            work.b_end[i] = b_start_eci[i]
     for step in range(n_steps):
         if step > 0:
             _limit_commands_nb(state, cmd, dt, params, work)

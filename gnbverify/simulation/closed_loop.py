@@ -371,7 +371,7 @@ def run_closed_loop_nb(state, truth, sensors, noise, fsw, mission, log, k0, k1):
             counts.rows += 1
         # the truth step of the mode the tick left the software in (it changes only here, at a tick)
         integrate_with_scratch_nb(state, t, truth.dt[fs.mode], truth.n_sub[fs.mode], cmd, truth.flags, truth.params,
-                                  truth.eph, truth.atm, scratch)
+                                  truth.eph, truth.atm, scratch, at_tick[0].b_eci)
 
 
 def column_names(field: LogField, n_wheels: int) -> list[str]:
