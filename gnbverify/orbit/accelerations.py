@@ -238,26 +238,6 @@ def relative_wind_eci_into_nb(r_eci: np.ndarray, v_eci: np.ndarray, out: np.ndar
 
 
 @njit(cache=True)
-def srp_pressure_nb(r_eci: np.ndarray, sun_eci: np.ndarray, shadow_model: int) -> float:
-    """Solar radiation pressure [N/m^2] at the spacecraft: ``P_1AU (AU / |r_sun - r|)^2`` times the lit fraction.
-
-    ``sun_eci`` is the Earth-to-Sun vector [m]. ``P_1AU = 1361 W/m^2 / c = 4.54e-6 N/m^2``;
-    the inverse-square distance factor varies by +-3.4 % over the year. ``shadow_model`` is
-    :data:`SHADOW_NONE`, :data:`SHADOW_CYLINDRICAL` (paper eq. ``eclipse``) or
-    :data:`SHADOW_CONICAL` (penumbra, the default of the propagator).
-    """
-    dx = sun_eci[0] - r_eci[0]
-    dy = sun_eci[1] - r_eci[1]
-    dz = sun_eci[2] - r_eci[2]
-    lit = 1.0
-    if shadow_model == SHADOW_CYLINDRICAL:
-        lit = illumination_cylindrical_nb(r_eci, sun_eci)
-    elif shadow_model == SHADOW_CONICAL:
-        lit = illumination_conical_nb(r_eci, sun_eci)
-    return lit * SOLAR_PRESSURE_1AU * AU * AU / (dx * dx + dy * dy + dz * dz)
-
-
-@njit(cache=True)
 def illumination_nb(r_eci: np.ndarray, sun_eci: np.ndarray, shadow_model: int) -> float:
     """Visible fraction of the solar disc with the chosen Earth-shadow model (``SHADOW_*``)."""
     if shadow_model == SHADOW_CONICAL:
