@@ -5,6 +5,14 @@ from hypothesis.extra.numpy import arrays
 finite = st.floats(-1.0, 1.0, allow_nan=False, allow_infinity=False)
 
 
+def call_into(kernel, *args, size: int = 3) -> np.ndarray:
+    """What a compiled ``*_into_nb`` kernel writes: a new buffer of ``size`` passed as its last
+    argument. NaN-filled, so an element the kernel leaves unwritten fails the caller's assertion."""
+    out = np.full(size, np.nan)
+    kernel(*args, out)
+    return out
+
+
 @st.composite
 def unit_quaternions(draw):
     """Random unit quaternions (rejecting near-zero draws before normalising)."""

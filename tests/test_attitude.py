@@ -5,7 +5,7 @@ import pytest
 from hypothesis import given, strategies as st
 
 from gnbverify import attitude as att
-from tests.strategies import unit_quaternions, unit_vectors
+from tests.strategies import call_into, unit_quaternions, unit_vectors
 
 
 @given(unit_quaternions())
@@ -111,7 +111,7 @@ def test_compiled_twins_match_numpy(p, q):
     np.testing.assert_allclose(att.quat_multiply_nb(p, q), att.quat_multiply(p, q), atol=1e-14)
     np.testing.assert_allclose(att.quat_conjugate_nb(q), att.quat_conjugate(q), atol=0)
     a = att.quat_to_dcm(q)
-    np.testing.assert_allclose(att.dcm_to_quat_nb(a), att.dcm_to_quat(a), atol=1e-12)
+    np.testing.assert_allclose(call_into(att.dcm_to_quat_into_nb, a, size=4), att.dcm_to_quat(a), atol=1e-12)
 
 
 def test_small_product_kernels_match_numpy():
@@ -119,8 +119,8 @@ def test_small_product_kernels_match_numpy():
     for shape in ((3, 3), (3, 4), (4, 3)):
         m = rng.normal(size=shape)
         v = rng.normal(size=shape[1])
-        np.testing.assert_allclose(att.matvec_nb(m, v), m @ v, rtol=1e-14, atol=1e-15)
+        np.testing.assert_allclose(call_into(att.matvec_into_nb, m, v, size=shape[0]), m @ v, rtol=1e-14, atol=1e-15)
     a, b = rng.normal(size=3), rng.normal(size=3)
-    np.testing.assert_allclose(att.cross3_nb(a, b), np.cross(a, b), rtol=1e-14, atol=1e-15)
+    np.testing.assert_allclose(call_into(att.cross3_into_nb, a, b), np.cross(a, b), rtol=1e-14, atol=1e-15)
     assert att.dot3_nb(a, b) == pytest.approx(float(a @ b), rel=1e-14)
     np.testing.assert_allclose(att.matvec3_nb(m[:3, :3], a), m[:3, :3] @ a, rtol=1e-14, atol=1e-15)

@@ -8,12 +8,13 @@ from scipy.integrate import solve_ivp
 from gnbverify import attitude as att
 from gnbverify.sensors.catalog import TARGETS
 from gnbverify.control import bdot_gain, desired_quaternion, gains_for, lyapunov, paper_desired_quaternion
-from gnbverify.control.detumble import bang_bang_bdot_nb, bcross_dipole_nb, detumble_dipole_nb
-from gnbverify.control.momentum import clip_dipole_nb, desat_dipole_cross_nb, desat_dipole_paper_nb, wheel_torque_command_nb
+from gnbverify.control.detumble import bang_bang_bdot_into_nb, bcross_dipole_into_nb, detumble_dipole_into_nb
+from gnbverify.control.momentum import (clip_dipole_into_nb, desat_dipole_cross_into_nb, desat_dipole_paper_into_nb,
+                                        wheel_torque_command_into_nb)
 from gnbverify.control.pointing import sun_angle_of_axis
-from gnbverify.control.tracking import tracking_torque_nb
+from gnbverify.control.tracking import tracking_torque_into_nb
 from gnbverify.spacecraft import GNB
-from tests.strategies import unit_quaternions, unit_vectors
+from tests.strategies import call_into, unit_quaternions, unit_vectors
 
 DEG = np.pi / 180
 J = GNB.inertia_body
@@ -26,7 +27,7 @@ def test_bdot_gain_markley_crassidis_7_55():
 
 
 def test_bang_bang_dipole_saturates_each_axis_against_b_dot():
-    m = bang_bang_bdot_nb(np.array([1e-3, -2e-6, 0.0]), 0.12)
+    m = call_into(bang_bang_bdot_into_nb, np.array([1e-3, -2e-6, 0.0]), 0.12)
     np.testing.assert_allclose(m, [-0.12, 0.12, 0.0])
 
 
@@ -36,7 +37,7 @@ def test_bcross_torque_damps_rate_normal_to_field(w_dir, b_dir, b_mag):
     w = 0.5 * DEG * w_dir
     b = b_mag * b_dir
     k = 1e-4
-    m = bcross_dipole_nb(w, b, k)
+    m = call_into(bcross_dipole_into_nb, w, b, k)
     torque = np.cross(m, b)
     expected = -k * np.cross(np.cross(b_dir, w), b_dir)
     np.testing.assert_allclose(torque, expected, atol=1e-15)
@@ -46,20 +47,21 @@ def test_bcross_torque_damps_rate_normal_to_field(w_dir, b_dir, b_mag):
 def test_detumble_switches_at_one_degree_per_second_and_returns_the_demand():
     b = np.array([2e-5, -1e-5, 3e-5])
     b_dot = np.array([1e-6, 1e-6, -1e-6])
-    fast = detumble_dipole_nb(np.array([2 * DEG, 0, 0]), b, b_dot, 1e-2, 0.12, 1 * DEG)
+    fast = call_into(detumble_dipole_into_nb, np.array([2 * DEG, 0, 0]), b, b_dot, 1e-2, 0.12, 1 * DEG)
     np.testing.assert_allclose(np.abs(fast), 0.12)
     w = np.array([0.5 * DEG, 0.2 * DEG, 0])
-    slow = detumble_dipole_nb(w, b, b_dot, 1e3, 0.12, 1 * DEG)
-    np.testing.assert_allclose(slow, bcross_dipole_nb(w, b, 1e3))
+    slow = call_into(detumble_dipole_into_nb, w, b, b_dot, 1e3, 0.12, 1 * DEG)
+    np.testing.assert_allclose(slow, call_into(bcross_dipole_into_nb, w, b, 1e3))
     assert np.max(np.abs(slow)) > 1e3  # the demand of a huge gain, unlimited: the FSW limits it
-    np.testing.assert_allclose(np.max(np.abs(clip_dipole_nb(slow, 0.12))), 0.12)
-    np.testing.assert_allclose(np.cross(clip_dipole_nb(slow, 0.12), slow), 0.0, atol=1e-9)  # direction kept
+    clipped = call_into(clip_dipole_into_nb, slow, 0.12)
+    np.testing.assert_allclose(np.max(np.abs(clipped)), 0.12)
+    np.testing.assert_allclose(np.cross(clipped, slow), 0.0, atol=1e-9)  # direction kept
 
 
 def _closed_loop(q0, w0, q_d, k_w, k_a, t_end):
     def rhs(_, y):
         q, w = y[:4] / np.linalg.norm(y[:4]), y[4:]
-        torque = tracking_torque_nb(q, w, q_d, np.zeros(3), np.zeros(3), J, k_w, k_a)
+        torque = call_into(tracking_torque_into_nb, q, w, q_d, np.zeros(3), np.zeros(3), J, k_w, k_a, 0.0)  # no rate limit
         w_dot = np.linalg.solve(J, np.cross(J @ w, w) + torque)
         return np.concatenate([att.quat_derivative(q, w), w_dot])
 
@@ -95,7 +97,7 @@ def test_small_angle_loop_has_the_designed_frequency():
 def test_wheel_mapping_delivers_the_commanded_torque(w_dir, h_dir, l_dir):
     """Paper proof under eq. (hrwd): with h' = -(L + w x h), J w' = (J w) x w + L."""
     w, h, torque = 0.05 * w_dir, 0.01 * h_dir, 1e-3 * l_dir
-    h_dot = wheel_torque_command_nb(torque, w, h, np.eye(3), np.eye(3))
+    h_dot = call_into(wheel_torque_command_into_nb, torque, w, h, np.eye(3), np.eye(3))
     jw_dot = np.cross(J @ w + h, w) - h_dot
     np.testing.assert_allclose(jw_dot, np.cross(J @ w, w) + torque, atol=1e-15)
 
@@ -106,7 +108,7 @@ def test_wheel_mapping_for_a_pyramid_of_four():
         [[np.sin(beta) * np.cos(a), np.sin(beta) * np.sin(a), np.cos(beta)] for a in np.radians([0, 90, 180, 270])]
     ).T
     torque = np.array([1e-4, -2e-4, 3e-4])
-    h_dot = wheel_torque_command_nb(torque, np.zeros(3), np.zeros(4), axes, np.linalg.pinv(axes))
+    h_dot = call_into(wheel_torque_command_into_nb, torque, np.zeros(3), np.zeros(4), axes, np.linalg.pinv(axes), size=4)
     np.testing.assert_allclose(-axes @ h_dot, torque, atol=1e-16)
 
 
@@ -114,9 +116,9 @@ def test_wheel_mapping_for_a_pyramid_of_four():
 def test_desaturation_torques_oppose_the_wheel_momentum(h_dir, b_dir):
     h, b = 0.02 * h_dir, 4e-5 * b_dir
     h_perp = h - (h @ b_dir) * b_dir
-    m = desat_dipole_cross_nb(h, b, 1e-3)
+    m = call_into(desat_dipole_cross_into_nb, h, b, 1e-3)
     np.testing.assert_allclose(np.cross(m, b), -1e-3 * h_perp, atol=1e-14)
-    m = desat_dipole_paper_nb(h, b, 2e-3)
+    m = call_into(desat_dipole_paper_into_nb, h, b, 2e-3)
     assert np.cross(m, b) @ np.sign(h) <= 1e-18  # eq. (satur) never adds momentum along sign(h)
 
 
@@ -150,7 +152,7 @@ def test_rate_limited_slew_stays_below_its_limit_and_converges():
 
     def rhs(_, y):
         q, w = y[:4] / np.linalg.norm(y[:4]), y[4:]
-        torque = tracking_torque_nb(q, w, q_d, np.zeros(3), np.zeros(3), J, k_w, k_a, limit)
+        torque = call_into(tracking_torque_into_nb, q, w, q_d, np.zeros(3), np.zeros(3), J, k_w, k_a, limit)
         return np.concatenate([att.quat_derivative(q, w), np.linalg.solve(J, np.cross(J @ w, w) + torque)])
 
     sol = solve_ivp(rhs, (0, 600), np.concatenate([q0, np.zeros(3)]), rtol=1e-9, atol=1e-12, max_step=1.0)

@@ -6,10 +6,10 @@ from hypothesis import given, settings, strategies as st
 from scipy.integrate import solve_ivp
 
 from gnbverify import attitude as att
-from gnbverify.attitude import dcm_to_quat_nb, quat_multiply_nb, quat_to_dcm_nb
+from gnbverify.attitude import dcm_to_quat_into_nb, quat_multiply_nb, quat_to_dcm_nb
 from gnbverify.estimation import propagate_quaternion
 from gnbverify.estimation.rates import propagate_quat_nb
-from tests.strategies import unit_quaternions, unit_vectors
+from tests.strategies import call_into, unit_quaternions, unit_vectors
 
 rates = st.floats(-0.5, 0.5, allow_nan=False)
 
@@ -25,7 +25,7 @@ def test_product_matches_attitude_module(p, q):
 def test_dcm_round_trip_matches_attitude_module(q):
     a = quat_to_dcm_nb(q)
     np.testing.assert_allclose(a, att.quat_to_dcm(q), atol=1e-15)
-    q2 = dcm_to_quat_nb(a)
+    q2 = call_into(dcm_to_quat_into_nb, a, size=4)
     assert q2[3] >= 0.0
     # Shepperd's method is accurate to rounding for every rotation, including 180 deg
     np.testing.assert_allclose(q2, att.dcm_to_quat(att.quat_to_dcm(q)), atol=1e-14)
@@ -35,7 +35,7 @@ def test_dcm_round_trip_matches_attitude_module(q):
 @given(unit_vectors())
 def test_dcm_to_quat_at_180_deg(axis):
     q = np.append(axis, 0.0)
-    assert att.quat_angle_between(dcm_to_quat_nb(att.quat_to_dcm(q)), q) < 1e-14  # Shepperd picks the large component
+    assert att.quat_angle_between(call_into(dcm_to_quat_into_nb, att.quat_to_dcm(q), size=4), q) < 1e-14  # Shepperd picks the large component
 
 
 @settings(deadline=None, max_examples=30)
