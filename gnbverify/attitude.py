@@ -247,14 +247,6 @@ def dcm_to_quat_into_nb(a: np.ndarray, q: np.ndarray) -> None:
 
 
 @njit(cache=True)
-def dcm_to_quat_nb(a: np.ndarray) -> np.ndarray:
-    """Compiled :func:`dcm_to_quat` (Shepperd, M&C eqs. 2.134-2.135), ``q4 >= 0``, a new quaternion."""
-    q = np.empty(4)
-    dcm_to_quat_into_nb(a, q)
-    return q
-
-
-@njit(cache=True)
 def quat_error_rotvec_nb(p: np.ndarray, q: np.ndarray) -> np.ndarray:
     """Rotation vector [rad] of ``dq = p ⊗ q^-1`` (the rotation taking attitude ``q`` to ``p``,
     in body axes), the shorter of ``dq`` and ``-dq``: ``theta = 2 atan2(|dq_v|, |dq4|) dq_v / |dq_v|``.
@@ -313,27 +305,11 @@ def matvec_into_nb(m: np.ndarray, v: np.ndarray, out: np.ndarray) -> None:
 
 
 @njit(cache=True)
-def matvec_nb(m: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """``m @ v`` for a small ``(r, c)`` matrix by loops, a new vector (:func:`matvec_into_nb`)."""
-    out = np.empty(m.shape[0])
-    matvec_into_nb(m, v, out)
-    return out
-
-
-@njit(cache=True)
 def cross3_into_nb(a: np.ndarray, b: np.ndarray, out: np.ndarray) -> None:
     """``out = a x b`` for two 3-vectors (``out`` must not alias ``a`` or ``b``)."""
     out[0] = a[1] * b[2] - a[2] * b[1]
     out[1] = a[2] * b[0] - a[0] * b[2]
     out[2] = a[0] * b[1] - a[1] * b[0]
-
-
-@njit(cache=True)
-def cross3_nb(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """``a x b`` for two 3-vectors, a new vector (numba's ``np.cross`` costs three times this)."""
-    out = np.empty(3)
-    cross3_into_nb(a, b, out)
-    return out
 
 
 @njit(cache=True)

@@ -4,7 +4,7 @@ Paper section "Detumbling Maneuver", eqs. (detumbling) and (par1); Markley & Cra
 sec. 7.5.2 (eqs. 7.48-7.55).
 
 The proportional laws return their *demand*, unlimited: the flight software limits it to the
-torquers' ``m_max`` (:func:`~gnbverify.control.momentum.clip_dipole_nb`) and records the demand,
+torquers' ``m_max`` (:func:`~gnbverify.control.momentum.clip_dipole_into_nb`) and records the demand,
 so that a law asking for more than the torquers can give is seen (ADCS-MTQ-001). The bang-bang
 branch asks for ``m_max`` by construction.
 
@@ -50,14 +50,6 @@ def bang_bang_bdot_into_nb(b_dot_body: np.ndarray, m_max: float, out: np.ndarray
 
 
 @njit(cache=True)
-def bang_bang_bdot_nb(b_dot_body: np.ndarray, m_max: float) -> np.ndarray:
-    """:func:`bang_bang_bdot_into_nb`, a new vector."""
-    m = np.empty(3)
-    bang_bang_bdot_into_nb(b_dot_body, m_max, m)
-    return m
-
-
-@njit(cache=True)
 def bcross_dipole_into_nb(omega_body: np.ndarray, b_body: np.ndarray, k_det: float, out: np.ndarray) -> None:
     """Rate-feedback dipole demand ``m = k_det (omega x b) / |B|`` (M&C eq. 7.48), unlimited, into ``out``.
 
@@ -77,20 +69,12 @@ def bcross_dipole_into_nb(omega_body: np.ndarray, b_body: np.ndarray, k_det: flo
 
 
 @njit(cache=True)
-def bcross_dipole_nb(omega_body: np.ndarray, b_body: np.ndarray, k_det: float) -> np.ndarray:
-    """:func:`bcross_dipole_into_nb`, a new vector."""
-    m = np.empty(3)
-    bcross_dipole_into_nb(omega_body, b_body, k_det, m)
-    return m
-
-
-@njit(cache=True)
 def bdot_dipole_into_nb(b_dot_body: np.ndarray, b_body: np.ndarray, k_det: float, out: np.ndarray) -> None:
     """Proportional B-dot dipole demand ``m = -k_det b' / |B|`` (M&C eq. 7.49), unlimited, into ``out``.
 
     ``b'`` is the measured rate of change of the unit field direction in body axes. For a field
     fixed in inertial space ``b' = -omega x b``, so this is the B-cross law of
-    :func:`bcross_dipole_nb` with the rate taken from the magnetometer alone (M&C sec. 7.5.2):
+    :func:`bcross_dipole_into_nb` with the rate taken from the magnetometer alone (M&C sec. 7.5.2):
     it needs no rate estimate. The field's own rotation along the orbit (about twice the orbital
     rate) enters ``b'`` too, which sets the law's residual rate of ~2 n.
     """
@@ -101,14 +85,6 @@ def bdot_dipole_into_nb(b_dot_body: np.ndarray, b_body: np.ndarray, k_det: float
     k = -k_det / bn
     for i in range(3):
         out[i] = k * b_dot_body[i]
-
-
-@njit(cache=True)
-def bdot_dipole_nb(b_dot_body: np.ndarray, b_body: np.ndarray, k_det: float) -> np.ndarray:
-    """:func:`bdot_dipole_into_nb`, a new vector."""
-    m = np.empty(3)
-    bdot_dipole_into_nb(b_dot_body, b_body, k_det, m)
-    return m
 
 
 @njit(cache=True)
@@ -129,18 +105,3 @@ def detumble_dipole_into_nb(
         bang_bang_bdot_into_nb(b_dot_body, m_max, out)
     else:
         bcross_dipole_into_nb(omega_body, b_body, k_det, out)
-
-
-@njit(cache=True)
-def detumble_dipole_nb(
-    omega_body: np.ndarray,
-    b_body: np.ndarray,
-    b_dot_body: np.ndarray,
-    k_det: float,
-    m_max: float,
-    switch_rate: float,
-) -> np.ndarray:
-    """:func:`detumble_dipole_into_nb`, a new vector."""
-    m = np.empty(3)
-    detumble_dipole_into_nb(omega_body, b_body, b_dot_body, k_det, m_max, switch_rate, m)
-    return m

@@ -23,14 +23,6 @@ def clip_dipole_into_nb(m: np.ndarray, m_max: float, out: np.ndarray) -> None:
 
 
 @njit(cache=True)
-def clip_dipole_nb(m: np.ndarray, m_max: float) -> np.ndarray:
-    """:func:`clip_dipole_into_nb`, a new vector."""
-    out = np.empty(3)
-    clip_dipole_into_nb(m, m_max, out)
-    return out
-
-
-@njit(cache=True)
 def wheel_torque_command_into_nb(
     torque_cmd_body: np.ndarray, omega_body: np.ndarray, h_wheels: np.ndarray, axes_body: np.ndarray,
     axes_pinv: np.ndarray, out: np.ndarray,
@@ -52,16 +44,6 @@ def wheel_torque_command_into_nb(
     lz = torque_cmd_body[2] + omega_body[0] * hy - omega_body[1] * hx
     for j in range(axes_pinv.shape[0]):
         out[j] = -(axes_pinv[j, 0] * lx + axes_pinv[j, 1] * ly + axes_pinv[j, 2] * lz)
-
-
-@njit(cache=True)
-def wheel_torque_command_nb(
-    torque_cmd_body: np.ndarray, omega_body: np.ndarray, h_wheels: np.ndarray, axes_body: np.ndarray, axes_pinv: np.ndarray
-) -> np.ndarray:
-    """:func:`wheel_torque_command_into_nb`, a new vector (N,)."""
-    out = np.empty(axes_pinv.shape[0])
-    wheel_torque_command_into_nb(torque_cmd_body, omega_body, h_wheels, axes_body, axes_pinv, out)
-    return out
 
 
 @njit(cache=True)
@@ -90,14 +72,6 @@ def desat_dipole_paper_into_nb(h_body: np.ndarray, b_body: np.ndarray, torque_ma
 
 
 @njit(cache=True)
-def desat_dipole_paper_nb(h_body: np.ndarray, b_body: np.ndarray, torque_max: float) -> np.ndarray:
-    """:func:`desat_dipole_paper_into_nb`, a new vector."""
-    out = np.empty(3)
-    desat_dipole_paper_into_nb(h_body, b_body, torque_max, out)
-    return out
-
-
-@njit(cache=True)
 def desat_dipole_cross_into_nb(h_body: np.ndarray, b_body: np.ndarray, gain: float, out: np.ndarray) -> None:
     """Cross-product momentum dumping demand ``m = k (h x B) / |B|^2`` (M&C eq. 7.61), unlimited,
     into ``out``.
@@ -113,11 +87,3 @@ def desat_dipole_cross_into_nb(h_body: np.ndarray, b_body: np.ndarray, gain: flo
     out[0] = k * (h_body[1] * b_body[2] - h_body[2] * b_body[1])
     out[1] = k * (h_body[2] * b_body[0] - h_body[0] * b_body[2])
     out[2] = k * (h_body[0] * b_body[1] - h_body[1] * b_body[0])
-
-
-@njit(cache=True)
-def desat_dipole_cross_nb(h_body: np.ndarray, b_body: np.ndarray, gain: float) -> np.ndarray:
-    """:func:`desat_dipole_cross_into_nb`, a new vector."""
-    out = np.empty(3)
-    desat_dipole_cross_into_nb(h_body, b_body, gain, out)
-    return out

@@ -87,24 +87,6 @@ def tracking_torque_into_nb(
     out[2] += -k_omega * ez + gz - k_a * scale * dq[2]
 
 
-@njit(cache=True)
-def tracking_torque_nb(
-    q: np.ndarray,
-    omega_body: np.ndarray,
-    q_d: np.ndarray,
-    omega_d: np.ndarray,
-    omega_d_dot: np.ndarray,
-    inertia: np.ndarray,
-    k_omega: float,
-    k_a: float,
-    max_slew_rate: float = 0.0,
-) -> np.ndarray:
-    """:func:`tracking_torque_into_nb`, a new vector."""
-    out = np.empty(3)
-    tracking_torque_into_nb(q, omega_body, q_d, omega_d, omega_d_dot, inertia, k_omega, k_a, max_slew_rate, out)
-    return out
-
-
 def lyapunov(q: np.ndarray, omega_body: np.ndarray, q_d: np.ndarray, inertia: np.ndarray, k_a: float) -> float:
     """Paper eq. (pip) for ``omega_d = 0``: ``V = 1/2 w^T J w + k_A tr(I - A_e)``."""
     q, q_d = np.asarray(q, float), np.asarray(q_d, float)
