@@ -9,7 +9,6 @@ import numpy as np
 from numba import njit
 
 
-
 @njit(cache=True)
 def clip_dipole_into_nb(m: np.ndarray, m_max: float, out: np.ndarray) -> None:
     """Scale a dipole command so that no magnetorquer axis exceeds ``m_max`` (keeps its

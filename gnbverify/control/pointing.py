@@ -190,7 +190,7 @@ def sun_earth_avoiding_quaternion(
     from ``r_eci, v_eci`` (:func:`orbit_samples`; J2 turns the plane by 0.07 deg per orbit), the
     Earth-to-Sun vector ``sun_eci`` [m] held fixed (0.07 deg per orbit). Every roll on a grid of
     ``roll_step`` over the full turn, from the ``sun_avoiding`` attitude
-    (:func:`desired_quaternion`), is tested at every sample by the tracker's exclusion kernel
+    (:func:`desired_quaternion`), is tested at every sample that counts (below) by the tracker's exclusion kernel
     (:func:`tracker_sun_earth_status`: Sun, sunlit Earth, dark Earth; ``exclusions`` default the
     :class:`~gnbverify.sensors.star_tracker.StarTrackerParams` defaults). A sample counts as clear
     for a roll only if every roll within ``roll_margin`` is clear there too, so the choice keeps

@@ -373,11 +373,13 @@ def truth_scratch_nb(n_state):
 def integrate_nb(state, t0, dt, n_steps, cmd, flags, params, eph, atm):
     """Advance ``state`` in place by ``n_steps`` RK4 steps of ``dt`` from ``t0``; returns the end time.
 
-    :func:`integrate_with_scratch_nb` with a new scratch (three allocations per call; a loop
-    calling once per tick passes its own scratch to that function instead).
+    :func:`integrate_with_scratch_nb` with a new scratch and the field at the start where a magnetic
+    torque may act (four allocations per call; a loop calling once per tick passes its own scratch
+    and field to that function instead).
     """
-    b_start = np.empty(3)
-    field_eci_nb(t0, state[I_R : I_R + 3], params, eph, b_start)
+    b_start = np.zeros(3)
+    if flags & FLAG_MAG_TORQUE or cmd.dipole[0] != 0.0 or cmd.dipole[1] != 0.0 or cmd.dipole[2] != 0.0:
+        field_eci_nb(t0, state[I_R : I_R + 3], params, eph, b_start)
     return integrate_with_scratch_nb(state, t0, dt, n_steps, cmd, flags, params, eph, atm,
                                      truth_scratch_nb(state.shape[0]), b_start)
 

@@ -348,6 +348,13 @@ def _unit_normal_nb(x: float, y: float, z: float) -> tuple[float, float, float]:
 
 
 @njit(cache=True)
+def _cos_of_limit_nb(limit: float) -> float:
+    """``cos(limit)`` for an angular limit [rad], so that ``angle < limit`` reads ``cos(angle) >
+    _cos_of_limit_nb(limit)`` for an angle in [0, pi] without an arccos; -2 (always) past pi."""
+    return np.cos(limit) if limit <= np.pi else -2.0
+
+
+@njit(cache=True)
 def sunlit_earth_in_cone_nb(bx: float, by: float, bz: float, r_eci: np.ndarray, sun_dir: np.ndarray,
                             half_angle: float, height: float, stop_above: float = np.inf) -> float:
     """Largest ``g . s`` over the points of the sphere of radius ``R_E + height`` that the spacecraft
@@ -381,8 +388,7 @@ def sunlit_earth_in_cone_nb(bx: float, by: float, bz: float, r_eci: np.ndarray, 
     sin_rho = r1 / rn
     cos_rho = np.sqrt(1.0 - sin_rho * sin_rho)
     cos_beta = -(bx * hx + by * hy + bz * hz)
-    beta = np.arccos(min(max(cos_beta, -1.0), 1.0))
-    if beta >= np.arcsin(sin_rho) + half_angle:
+    if cos_beta <= _cos_of_limit_nb(np.arcsin(sin_rho) + half_angle):  # beta >= the limit
         return NO_EARTH_IN_CONE
     sn = np.sqrt(sun_dir[0] ** 2 + sun_dir[1] ** 2 + sun_dir[2] ** 2)
     sx, sy, sz = sun_dir[0] / sn, sun_dir[1] / sn, sun_dir[2] / sn
@@ -459,13 +465,6 @@ def sunlit_earth_in_cone_nb(bx: float, by: float, bz: float, r_eci: np.ndarray, 
 
 
 @njit(cache=True)
-def _cos_of_limit_nb(limit: float) -> float:
-    """``cos(limit)`` for an angular limit [rad], so that ``angle < limit`` reads ``cos(angle) >
-    _cos_of_limit_nb(limit)`` for an angle in [0, pi] without an arccos; -2 (always) past pi."""
-    return np.cos(limit) if limit <= np.pi else -2.0
-
-
-@njit(cache=True)
 def earth_blinds_nb(bx: float, by: float, bz: float, r_eci: np.ndarray, sun_dir: np.ndarray,
                     earth_exclusion: float, atmosphere_height: float, dark_earth_exclusion: float,
                     dark_limb_height: float) -> bool:
@@ -508,9 +507,9 @@ def sun_earth_status_batch_nb(boresight_eci: np.ndarray, r_eci: np.ndarray, sun_
     """:func:`sun_earth_status_nb` for every boresight ``(m, 3)`` (unit) at every sample ``(n, 3)``
     of position, Sun direction and illumination, into ``out`` ``(m, n)``.
 
-    The same arithmetic in the same order, with what depends on the sample alone (the norms, the
-    cosines of the dark-Earth and Earth-in-cone limits) computed once per sample rather than once
-    per boresight; only the boresights that have some of the Earth's sphere in their cone reach the
+    The same tests as :func:`sun_earth_status_nb`, each limit compared as a cosine there and here,
+    with what depends on the sample alone (the norms, the cosines of the dark-Earth and
+    Earth-in-cone limits) computed once per sample rather than once per boresight; only the boresights that have some of the Earth's sphere in their cone reach the
     sunlit-Earth search (:func:`sunlit_earth_in_cone_nb`, stopped at the first sunlit candidate)."""
     cos_sun = np.cos(ex.sun_exclusion)
     q = R_EARTH / (R_EARTH + ex.atmosphere_height)

@@ -1,7 +1,9 @@
 """The closed loop: truth dynamics between flight-software ticks, with logging, in one compiled loop.
 
-Per tick ``k`` at ``t_k = k * dt_fsw``: sample the sensors on the true state
-(:func:`~gnbverify.simulation.sensing.sense_nb`), run the flight software on that record alone
+Per tick ``k`` at ``t_k = k * dt_fsw``: evaluate the truth's environment at the tick once
+(:func:`~gnbverify.simulation.sensing.truth_at_tick_nb`: attitude matrix, Sun, Moon, shadow,
+field, for the sensors, the observer, the log and the integrator's first field), sample the
+sensors on the true state (:func:`~gnbverify.simulation.sensing.sense_nb`), run the flight software on that record alone
 (:func:`~gnbverify.simulation.flight_software.flight_software_tick_nb`), log a row every
 ``log_every`` ticks, then integrate the truth model over ``n_sub`` RK4 steps with the commands
 held (zero-order hold), ``n_sub`` and the step being those of the mode the tick leaves the

@@ -1,11 +1,13 @@
 """The flight software of the GNB as one compiled tick: estimate, decide the mode, control.
 
 Runs at the flight-software period (1 s by default: the rate of the star tracker and of the
-GNB's ADCS computer loop; the truth model integrates 10 steps of 0.1 s between ticks). A tick
+GNB's ADCS computer loop; the truth model integrates ``steps.truth_by_mode`` between ticks, by
+default two steps of 0.5 s, ten of 0.1 s while detumbling). A tick
 (:func:`flight_software_tick_nb`) takes only the tick's sensor outputs
 (:data:`~gnbverify.simulation.sensing.SENSOR_OUTPUTS`), its own state (:data:`FSW_STATE`), its
-parameters (:class:`FswParams`) and its onboard models (:class:`Onboard`), and writes the
-actuator commands (:data:`COMMANDS`), held until the next tick. Everything it does follows the
+parameters (:class:`FswParams`), its onboard models (:class:`Onboard`) and its scratch
+(:data:`FSW_WORK`, its own buffers), and writes the actuator commands (:data:`COMMANDS`), held
+until the next tick. Everything it does follows the
 paper:
 
 * **Onboard references** (:class:`Onboard`): the Sun ephemeris and GMST (the truth's tables), its

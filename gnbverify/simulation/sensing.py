@@ -115,7 +115,7 @@ software."""
 
 @njit(cache=True)
 def unit_from_to_into_nb(origin: np.ndarray, target: np.ndarray, out: np.ndarray) -> None:
-    """``out = (target - origin) / |target - origin|`` (``out`` must not alias ``origin``)."""
+    """``out = (target - origin) / |target - origin|``."""
     for i in range(3):
         out[i] = target[i] - origin[i]
     n = np.sqrt(out[0] * out[0] + out[1] * out[1] + out[2] * out[2])
