@@ -129,6 +129,41 @@ def test_flight_software_sees_only_the_sensor_record(short_case):
     assert not [n for n in names if n in truth or "true" in n or "truth" in n]
 
 
+@pytest.mark.parametrize("scenario, duration, estimator", [
+    ("paper_track_alpha_circini.yaml", 900.0, None),  # acquire and track: QUEST, rates from star-tracker attitudes
+    ("paper_detumble.yaml", 300.0, None),  # B-dot at tens of deg/s, TRIAD
+    ("paper_track_alpha_circini.yaml", 600.0, "mekf"),  # the MEKF's path through the scratch
+])
+def test_the_flight_software_scratch_carries_nothing_from_one_tick_to_the_next(monkeypatch, scenario, duration,
+                                                                               estimator):
+    """Every field of the flight software's scratch (FSW_WORK) is written in a tick before it is
+    read: a run whose scratch starts filled with NaN gives the log of a run whose scratch starts
+    at zero, bit for bit (a field read before written would carry NaN into the estimate, the
+    commands and the log)."""
+    import gnbverify.simulation.run as run
+
+    sc = load_scenario(ROOT / "scenarios" / scenario).model_copy(update={"duration": duration})
+    if estimator is not None:
+        sc = sc.model_copy(update={"flight_software": sc.flight_software.model_copy(update={"estimator": estimator})})
+    case = build_case(sc, seed=3)
+    zero_rows, zero_events, _, zero_peaks = run.run_case(case)
+
+    def nan_work():
+        work = fsw.new_work()
+        for name in work.dtype.names:
+            work[name] = np.nan
+        return work
+
+    monkeypatch.setattr(run, "new_work", nan_work)
+    rows, events, _, peaks = run.run_case(case)
+    assert np.isfinite(zero_rows["q_est"]).all()
+    for name in rows.dtype.names:
+        np.testing.assert_array_equal(rows[name], zero_rows[name], err_msg=name)
+    np.testing.assert_array_equal(events, zero_events)
+    for name in peaks.dtype.names:
+        np.testing.assert_array_equal(peaks[name], zero_peaks[name], err_msg=name)
+
+
 def test_tachometers_read_the_rotor_rate_relative_to_the_body(short_case):
     """A body spinning at omega with idle rotors (Omega = 0) has absolute rotor momenta
     I_w a . omega != 0; the tachometers read 0, and I_w Omega once the rotors spin up."""
