@@ -295,15 +295,14 @@ FSW_WORK = np.dtype([
     ("b_dot_smooth", np.float64, 3),
     ("j_omega", np.float64, 3),
     ("h_body", np.float64, 3),
-    ("zero", np.float64, 3),
     ("a_est", np.float64, (3, 3)),
 ], align=True)
 """The flight software's scratch for one tick (:func:`new_work`), kept so that a tick allocates
 almost nothing on the heap: the onboard references (position, velocity, Sun, field, the
 catalogue stars aberrated for the observer), the determined quaternion and its covariance, the
 torque the software knows it applied, the raw differenced rate and the propagated rate's
-derivative, the wheel momenta, the field direction and its derivatives, the body momentum, a
-zero vector and the estimate's attitude matrix. Nothing in it survives a tick: every field is
+derivative, the wheel momenta, the field direction and its derivatives, the body momentum and
+the estimate's attitude matrix. Nothing in it survives a tick: every field is
 written before it is read."""
 
 COMMANDS = ACTUATOR_COMMANDS
@@ -322,6 +321,10 @@ def initial_state(initial_mode: Mode, target: int) -> np.ndarray:
     fs[0]["rate_age"] = np.inf
     fs[0]["rate_source"] = Source.NONE
     return fs
+
+
+_ZERO3 = np.zeros(3)
+"""The inertially fixed target's desired rate and its derivative (a constant of the compiled code)."""
 
 
 def new_work() -> np.ndarray:
@@ -621,8 +624,7 @@ def flight_software_tick_nb(so, fs, fp, onboard, cmd, work) -> int:
                                     fs.dipole_demand)
     else:
         k = fs.target
-        zero = work.zero
-        zero[:] = 0.0
+        zero = _ZERO3
         # fine gains only on a star-tracker attitude (measured or propagated) with a rate differenced
         # from star-tracker attitudes: a QUEST fix after an eclipse still carries the old rate
         fine = (src == Source.QUEST or src == Source.PROPAGATED) and fs.rate_source == Source.QUEST
