@@ -33,14 +33,14 @@ import numpy as np
 from numba import njit
 
 from gnbverify.config.scenario import load_scenario_file
-from gnbverify.dynamics.truth import integrate_with_scratch_nb, truth_scratch_nb
+from gnbverify.dynamics.truth import MAX_WHEELS, integrate_with_scratch_nb, truth_scratch_nb
 from gnbverify.execution.harness import load_configuration
 from gnbverify.execution.plan import make_case
 from gnbverify.simulation import closed_loop as cl
 from gnbverify.simulation.build import build_case
 from gnbverify.simulation.flight_software import COMMANDS, flight_software_tick_nb, initial_state, new_work
 from gnbverify.simulation.run import run_case
-from gnbverify.simulation.sensing import SENSOR_OUTPUTS, TRUTH_AT_TICK, sense_nb, truth_at_tick_nb
+from gnbverify.simulation.sensing import SENSOR_OUTPUTS, TRUTH_AT_TICK, sense_nb, sense_scratch_nb, truth_at_tick_nb
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -51,11 +51,12 @@ def _record(state, truth, sensors, noise, fsw, mission, log, n, states, at_ticks
     cmd = fsw.commands[0]
     work = fsw.work[0]
     scratch = truth_scratch_nb(state.shape[0])
+    sense_scratch = sense_scratch_nb(sensors, noise)
     for k in range(n):
         t = k * truth.dt_fsw
         states[k, :] = state
         truth_at_tick_nb(t, state, truth, at_ticks[k])
-        sense_nb(t, k, state, at_ticks[k], truth, sensors, noise, cmd, senses[k])
+        sense_nb(t, k, state, at_ticks[k], truth, sensors, noise, cmd, senses[k], sense_scratch)
         fss[k] = fs
         flight_software_tick_nb(senses[k], fs, fsw.params, fsw.onboard, cmd, work)
         cmds[k] = cmd
@@ -72,8 +73,10 @@ def _truth_at_tick(states, truth, out, n):
 
 @njit
 def _sense(states, at_ticks, truth, sensors, noise, cmds, out, n):
+    scratch = sense_scratch_nb(sensors, noise)
     for k in range(n):
-        sense_nb(k * truth.dt_fsw, k, states[k], at_ticks[k], truth, sensors, noise, cmds[max(k - 1, 0)], out[0])
+        sense_nb(k * truth.dt_fsw, k, states[k], at_ticks[k], truth, sensors, noise, cmds[max(k - 1, 0)], out[0],
+                 scratch)
 
 
 @njit
@@ -106,8 +109,11 @@ def _truth(states, at_ticks, truth, cmds, fss, n):
 @njit
 def _log_rows(rows, states, at_ticks, truth, sensors, senses, fss, cmds, mission, log, n, every):
     j = 0
+    scratch = cl.LogScratch(truth_scratch_nb(states.shape[1]), np.empty(MAX_WHEELS), np.empty(3), np.empty(3),
+                            np.empty((3, 3)))
     for k in range(0, n, every):
-        cl.log_row_nb(rows[j], states[k], at_ticks[k], truth, sensors, senses[k], fss[k], cmds[k], mission, log.hold)
+        cl.log_row_nb(rows[j], states[k], at_ticks[k], truth, sensors, senses[k], fss[k], cmds[k], mission, log.hold,
+                      scratch)
         j += 1
 
 

@@ -246,29 +246,44 @@ def dcm_to_quat_into_nb(a: np.ndarray, q: np.ndarray) -> None:
         q[i] /= n
 
 
+@njit(cache=True, inline="always")
+def _error_quat_nb(p: np.ndarray, q: np.ndarray) -> tuple[float, float, float, float]:
+    """``dq = p ⊗ q^-1`` as four scalars: :func:`quat_multiply_into_nb` of ``p`` and
+    :func:`quat_conjugate_into_nb` of ``q``, the same operations in the same order, without arrays."""
+    c0, c1, c2, c3 = -q[0], -q[1], -q[2], q[3]
+    d0 = p[3] * c0 + c3 * p[0] - (p[1] * c2 - p[2] * c1)
+    d1 = p[3] * c1 + c3 * p[1] - (p[2] * c0 - p[0] * c2)
+    d2 = p[3] * c2 + c3 * p[2] - (p[0] * c1 - p[1] * c0)
+    d3 = p[3] * c3 - (p[0] * c0 + p[1] * c1 + p[2] * c2)
+    return d0, d1, d2, d3
+
+
 @njit(cache=True)
-def quat_error_rotvec_nb(p: np.ndarray, q: np.ndarray) -> np.ndarray:
+def quat_error_rotvec_into_nb(p: np.ndarray, q: np.ndarray, out: np.ndarray) -> None:
     """Rotation vector [rad] of ``dq = p ⊗ q^-1`` (the rotation taking attitude ``q`` to ``p``,
-    in body axes), the shorter of ``dq`` and ``-dq``: ``theta = 2 atan2(|dq_v|, |dq4|) dq_v / |dq_v|``.
+    in body axes), the shorter of ``dq`` and ``-dq``: ``theta = 2 atan2(|dq_v|, |dq4|) dq_v / |dq_v|``,
+    into ``out``.
 
     The compiled twin of :func:`quat_angle_between` (its norm); robust near zero, where the
     paper's ``acos((tr A_e - 1) / 2)`` (eq. pointingerror) loses all precision.
     """
-    dq = quat_multiply_nb(p, quat_conjugate_nb(q))
-    s = np.sqrt(dq[0] * dq[0] + dq[1] * dq[1] + dq[2] * dq[2])
-    out = np.zeros(3)
+    d0, d1, d2, d3 = _error_quat_nb(p, q)
+    s = np.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+    out[0] = 0.0
+    out[1] = 0.0
+    out[2] = 0.0
     if s > 0.0:
-        k = (2.0 * np.arctan2(s, abs(dq[3])) / s) * (1.0 if dq[3] >= 0.0 else -1.0)
-        for i in range(3):
-            out[i] = k * dq[i]
-    return out
+        k = (2.0 * np.arctan2(s, abs(d3)) / s) * (1.0 if d3 >= 0.0 else -1.0)
+        out[0] = k * d0
+        out[1] = k * d1
+        out[2] = k * d2
 
 
 @njit(cache=True)
 def quat_error_angle_nb(p: np.ndarray, q: np.ndarray) -> float:
-    """Angle [rad] of the rotation taking attitude ``q`` to ``p`` (norm of :func:`quat_error_rotvec_nb`)."""
-    dq = quat_multiply_nb(p, quat_conjugate_nb(q))
-    return 2.0 * np.arctan2(np.sqrt(dq[0] * dq[0] + dq[1] * dq[1] + dq[2] * dq[2]), abs(dq[3]))
+    """Angle [rad] of the rotation taking attitude ``q`` to ``p`` (norm of :func:`quat_error_rotvec_into_nb`)."""
+    d0, d1, d2, d3 = _error_quat_nb(p, q)
+    return 2.0 * np.arctan2(np.sqrt(d0 * d0 + d1 * d1 + d2 * d2), abs(d3))
 
 
 @njit(cache=True)

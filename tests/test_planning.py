@@ -128,7 +128,8 @@ def test_planned_windows_are_observable_along_the_truth_orbit(paper_case):
         for j in np.flatnonzero((t >= slot.imaging_start + step) & (t <= slot.imaging_end - step)):
             sun_dir = sun[j] - r[j]
             assert target_visible_nb(r[j], sun_dir / np.linalg.norm(sun_dir), case.mission.target_eci[i],
-                                     case.mission.q_desired[i], cfg.boresight_body, cfg.sun_exclusion, case.mission)
+                                     case.mission.q_desired[i], cfg.boresight_body, cfg.sun_exclusion, case.mission,
+                                     np.empty((3, 3)))
             status = star_tracker_status_nb(a, np.zeros(3), r[j], sun_dir, moon[j] - r[j], illum[j], t[j], cfg,
                                             np.empty(3))
             assert status == TrackerStatus.OK, (slot.name, t[j], TrackerStatus(status).name)

@@ -17,7 +17,7 @@ from gnbverify import load_scenario
 from gnbverify.config.errors import load_yaml
 from gnbverify.config.scenario import Scenario
 from gnbverify.config.sweep import resolve_path
-from gnbverify.dynamics.truth import I_H, I_W
+from gnbverify.dynamics.truth import I_H, I_Q, I_W
 from gnbverify.estimation.sources import SOURCES, Source
 from gnbverify.execution.scenarios import value_at
 from gnbverify.sensors.star_tracker import TrackerStatus
@@ -27,7 +27,8 @@ from gnbverify.simulation.build import build_case, built_parameters
 from gnbverify.simulation.modes import MODES, REASON_TEXT, Mode, Reason
 from gnbverify.simulation.result import column_si_scale
 from gnbverify.simulation.run import simulate
-from gnbverify.simulation.sensing import SENSOR_OUTPUTS, TRUTH_AT_TICK, SensorNoise, sense_nb, truth_at_tick_nb
+from gnbverify.simulation.sensing import (SENSOR_OUTPUTS, TRUTH_AT_TICK, SensorNoise, sense_nb, sense_scratch_nb,
+                                         truth_at_tick_nb)
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = ROOT / "gnbverify"
@@ -164,6 +165,73 @@ def test_the_flight_software_scratch_carries_nothing_from_one_tick_to_the_next(m
         np.testing.assert_array_equal(peaks[name], zero_peaks[name], err_msg=name)
 
 
+def _nan_filled(x):
+    """A copy of a work array or record array, every float NaN (bools True, integers -1)."""
+    if isinstance(x, tuple):
+        return type(x)(*(_nan_filled(y) for y in x))
+    y = x.copy()
+    for name in y.dtype.names or [None]:
+        view = y if name is None else y[name]
+        view[...] = np.nan if view.dtype.kind == "f" else (True if view.dtype.kind == "b" else -1)
+    return y
+
+
+def _assert_records_equal(a, b):
+    for name in a.dtype.names:
+        np.testing.assert_array_equal(a[name], b[name], err_msg=name)  # NaN equal to NaN, field by field
+
+
+def test_the_sensing_and_log_scratches_carry_nothing_between_calls(short_case):
+    """``sense_nb`` and ``log_row_nb`` read only what they have written in their work arrays
+    (:class:`~gnbverify.simulation.sensing.SenseScratch`, :class:`~gnbverify.simulation.closed_loop.LogScratch`,
+    the loop makes them once per run): NaN-filled work arrays give the records of zero-filled ones,
+    bit for bit, at attitudes where the star tracker tracks and where it is blinded or starting,
+    with and without a scheduled target, torquers on and duty-cycled."""
+    from gnbverify.dynamics.truth import MAX_WHEELS, truth_scratch_nb
+
+    case = build_case(short_case, seed=5)
+    rng = np.random.default_rng(1)
+    noise = case.noise
+    fs_state = fsw.initial_state(case.initial_mode, case.initial_target)
+    cmd = np.zeros(1, dtype=fsw.COMMANDS)
+    work = fsw.new_work()
+    statuses = set()
+    for k in range(16):
+        t = 30.0 * k
+        state = case.state0.copy()
+        if k % 4:
+            q = rng.normal(size=4)
+            state[I_Q : I_Q + 4] = q / np.linalg.norm(q)
+        cmd[0]["dipole"] = rng.normal(0.0, 0.05, 3)
+        cmd[0]["dipole_on_fraction"] = 1.0 if k % 3 else 0.6
+        at_tick = np.zeros(1, dtype=TRUTH_AT_TICK)
+        truth_at_tick_nb(t, state, case.truth, at_tick[0])
+        records = []
+        for fill in (np.zeros_like, _nan_filled):
+            zero = sense_scratch_nb(case.sensors, noise)
+            scratch = type(zero)(*(np.zeros_like(a) for a in zero)) if fill is np.zeros_like else _nan_filled(zero)
+            out = np.zeros(1, dtype=SENSOR_OUTPUTS)
+            sense_nb(t, k, state, at_tick[0], case.truth, case.sensors, noise, cmd[0], out[0], scratch)
+            records.append(out)
+        _assert_records_equal(records[0], records[1])
+        so = records[0]
+        statuses.add(int(so[0]["st_status"]))
+        fsw.flight_software_tick_nb(so[0], fs_state[0], case.fsw, case.onboard, cmd[0], work[0])
+        rows = []
+        for fill in (np.zeros_like, _nan_filled):
+            ts = truth_scratch_nb(state.shape[0])
+            log_scratch = cl.LogScratch(ts, np.empty(MAX_WHEELS), np.empty(3), np.empty(3), np.empty((3, 3)))
+            log_scratch = (type(log_scratch)(type(ts)(*(np.zeros_like(a) for a in ts)),
+                                             *(np.zeros_like(a) for a in log_scratch[1:]))
+                           if fill is np.zeros_like else _nan_filled(log_scratch))
+            row = np.zeros(1, dtype=cl.LOG_ROW)
+            cl.log_row_nb(row[0], state, at_tick[0], case.truth, case.sensors, so[0], fs_state[0], cmd[0],
+                          case.mission, np.zeros(1, dtype=cl.HOLD), log_scratch)
+            rows.append(row)
+        _assert_records_equal(rows[0], rows[1])
+    assert TrackerStatus.OK in statuses and len(statuses) > 1
+
+
 def test_tachometers_read_the_rotor_rate_relative_to_the_body(short_case):
     """A body spinning at omega with idle rotors (Omega = 0) has absolute rotor momenta
     I_w a . omega != 0; the tachometers read 0, and I_w Omega once the rotors spin up."""
@@ -178,10 +246,11 @@ def test_tachometers_read_the_rotor_rate_relative_to_the_body(short_case):
     cmd = np.zeros(1, dtype=fsw.COMMANDS)[0]
     at_tick = np.zeros(1, dtype=TRUTH_AT_TICK)[0]
     truth_at_tick_nb(0.0, state, case.truth, at_tick)
-    sense_nb(0.0, 0, state, at_tick, case.truth, case.sensors, noise, cmd, out)
+    scratch = sense_scratch_nb(case.sensors, noise)
+    sense_nb(0.0, 0, state, at_tick, case.truth, case.sensors, noise, cmd, out, scratch)
     np.testing.assert_allclose(out["wheel_speed"][:3], 0.0, atol=1e-12)
     state[I_H : I_H + 3] += i_w * np.array([100.0, -50.0, 10.0])
-    sense_nb(0.0, 0, state, at_tick, case.truth, case.sensors, noise, cmd, out)
+    sense_nb(0.0, 0, state, at_tick, case.truth, case.sensors, noise, cmd, out, scratch)
     np.testing.assert_allclose(out["wheel_speed"][:3], [100.0, -50.0, 10.0], rtol=1e-12)
 
 

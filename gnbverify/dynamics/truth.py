@@ -461,19 +461,29 @@ def diagnostics_nb(t, state, cmd, dt, flags, params, eph, atm, diags, wheel_torq
 
     Unlike a derivative evaluation, ``b_body``, the Sun direction ``s_body``, the illumination
     (with the configured shadow model) and the density are filled whichever models are on.
+    :func:`diagnostics_into_nb` with the field evaluated here and new work arrays.
     """
-    scratch = np.zeros(1, dtype=_WORK)
-    work = scratch[0]  # valid while `scratch` is used below
+    b_eci = np.empty(3)
+    field_eci_nb(t, state[I_R : I_R + 3], params, eph, b_eci)
+    diagnostics_into_nb(t, state, cmd, dt, flags, params, eph, atm, diags, wheel_torque, dipole, b_eci,
+                        truth_scratch_nb(state.shape[0]))
+
+
+@njit(cache=True)
+def diagnostics_into_nb(t, state, cmd, dt, flags, params, eph, atm, diags, wheel_torque, dipole, b_eci, scratch):
+    """:func:`diagnostics_nb` with the field at ``(t, state)`` given (``b_eci``, :func:`field_eci_nb`;
+    the closed loop has it for the tick, :data:`~gnbverify.simulation.sensing.TRUTH_AT_TICK`) and in
+    the caller's work arrays ``scratch`` (:class:`TruthScratch`, for this state's length)."""
+    works = scratch.works
+    work = works[0]  # valid while the caller holds `scratch`
     _limit_commands_nb(state, cmd, dt, params, work)
     for k in range(params.n_wheels):
         wheel_torque[k] = work.tau[k]
     for i in range(3):
         dipole[i] = work.dipole[i]
-    dy = np.empty(state.shape[0])
-    for i in range(3):
-        work.r[i] = state[I_R + i]
-    field_eci_nb(t, work.r, params, eph, work.b_eci)
-    derivative_nb(t, state, flags | _FLAG_MTQ | EVAL_DRAG | EVAL_SRP, params, eph, atm, dy, diags, scratch)
+        work.b_eci[i] = b_eci[i]
+    derivative_nb(t, state, flags | _FLAG_MTQ | EVAL_DRAG | EVAL_SRP, params, eph, atm, scratch.stages[0], diags,
+                  works)
     diag = diags[0]
     if not flags & (FLAG_DRAG | FLAG_DRAG_TORQUE):
         for i in range(3):

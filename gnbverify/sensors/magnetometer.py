@@ -79,7 +79,8 @@ class MagnetometerConfig(NamedTuple):
 
 @njit(cache=True)
 def dipole_field_body_nb(position_body: np.ndarray, dipole_body: np.ndarray, out: np.ndarray) -> None:
-    """Field [T] at ``position_body`` [m] of a point dipole ``dipole_body`` [A m^2] at the origin, into ``out``.
+    """Field [T] at ``position_body`` [m] of a point dipole ``dipole_body`` [A m^2] at the origin, into ``out``
+    (which may be ``dipole_body`` itself: each component of the dipole is read before it is overwritten).
 
     ``B = mu0/(4 pi) (3 (m . r_hat) r_hat - m) / |r|^3`` (Jackson eq. 5.56).
     """
@@ -107,18 +108,19 @@ def magnetometer_measure_nb(
 
     ``a_body_eci`` (3, 3) true attitude matrix, ``b_eci`` (3,) true field [T], ``torquer_dipole_body``
     (3,) the magnetorquer dipole during the sample [A m^2] (zero when they are off), ``cfg`` the
-    sensor (:class:`MagnetometerConfig`), ``noise`` (3,) standard normals.
+    sensor (:class:`MagnetometerConfig`), ``noise`` (3,) standard normals. ``out_b_body`` holds
+    the dipole and then the field at the sensor on the way (no arrays of their own).
     """
-    m = np.empty(3)
+    b = out_b_body
     for i in range(3):
-        m[i] = cfg.residual_dipole_body[i] + torquer_dipole_body[i]
-    b = np.empty(3)
-    dipole_field_body_nb(cfg.position_body, m, b)
+        b[i] = cfg.residual_dipole_body[i] + torquer_dipole_body[i]
+    dipole_field_body_nb(cfg.position_body, b, b)
     for i in range(3):
         b[i] += a_body_eci[i, 0] * b_eci[0] + a_body_eci[i, 1] * b_eci[1] + a_body_eci[i, 2] * b_eci[2]
+    b0, b1, b2 = b[0], b[1], b[2]
     e = cfg.response
     for i in range(3):
-        out_b_body[i] = e[i, 0] * b[0] + e[i, 1] * b[1] + e[i, 2] * b[2] + cfg.bias_body[i] + cfg.noise_sigma * noise[i]
+        out_b_body[i] = e[i, 0] * b0 + e[i, 1] * b1 + e[i, 2] * b2 + cfg.bias_body[i] + cfg.noise_sigma * noise[i]
 
 
 @njit(cache=True)

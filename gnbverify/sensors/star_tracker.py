@@ -641,13 +641,13 @@ def star_tracker_vectors_nb(
     a = a_body_eci
     m = cfg.misalignment
     star_eci = cfg.star_eci
-    app = np.empty(3)
     for p in range(k):
         s = out_index[p]
         rx, ry, rz = star_eci[s, 0], star_eci[s, 1], star_eci[s, 2]
         if v_obs_eci is None:
             ax, ay, az = rx, ry, rz
         else:
+            app = out_body[p]  # the apparent direction, read below before the row is written
             aberrate_into_nb(star_eci[s], v_obs_eci, app)
             ax, ay, az = app[0], app[1], app[2]
         tx = a[0, 0] * ax + a[0, 1] * ay + a[0, 2] * az

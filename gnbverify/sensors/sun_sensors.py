@@ -233,9 +233,11 @@ def sun_sensors_measure_nb(
     from the spacecraft to the Sun (any length), ``illumination`` the visible fraction of the solar
     disc; ``cfg`` the sensors (:class:`SunSensorConfig`), ``noise`` (k, 2) standard normals. Outputs (overwritten): ``out_s_body`` (3,) the
     combined unit vector, NaN when no sensor sees the Sun; ``out_face_s_body`` (k, 3) per-sensor
-    vectors (NaN where invalid); ``out_face_valid`` (k,) bool.
+    vectors (NaN where invalid); ``out_face_valid`` (k,) bool. While the sensors measure,
+    ``out_s_body`` holds the true unit Sun vector in body axes (no array of its own); the combined
+    vector replaces it at the end.
     """
-    s = np.empty(3)
+    s = out_s_body
     for i in range(3):
         s[i] = a_body_eci[i, 0] * sun_eci[0] + a_body_eci[i, 1] * sun_eci[1] + a_body_eci[i, 2] * sun_eci[2]
     sn = np.sqrt(s[0] ** 2 + s[1] ** 2 + s[2] ** 2)

@@ -30,16 +30,16 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-from ..attitude import dot3_nb, matvec3_nb, quat_error_angle_nb, quat_error_rotvec_nb, quat_to_dcm_nb
+from ..attitude import dot3_nb, quat_error_angle_nb, quat_error_rotvec_into_nb, quat_to_dcm_into_nb
 from ..constants import R_EARTH
-from ..dynamics.truth import (DIAGNOSTICS, I_H, I_Q, I_R, I_W, MAX_WHEELS, diagnostics_nb,
+from ..dynamics.truth import (I_H, I_Q, I_R, I_W, MAX_WHEELS, TruthScratch, diagnostics_into_nb,
                               integrate_with_scratch_nb, true_dipole_into_nb, truth_scratch_nb)
 from ..estimation.sources import Source
 from ..sensors.star_tracker import TrackerStatus
 from .flight_software import FswParams, Onboard, flight_software_tick_nb, scheduled_target_nb
 from .modes import Mode
 from .result import SI_PER_UNIT
-from .sensing import SENSOR_OUTPUTS, TRUTH_AT_TICK, SensorModels, SensorNoise, Truth, sense_nb, truth_at_tick_nb
+from .sensing import SENSOR_OUTPUTS, TRUTH_AT_TICK, sense_nb, sense_scratch_nb, truth_at_tick_nb
 
 XYZ = ("x", "y", "z")
 QUAT = ("1", "2", "3", "4")
@@ -195,26 +195,58 @@ def new_peaks() -> np.ndarray:
     return peaks
 
 
+class LogScratch(NamedTuple):
+    """Work arrays of :func:`log_row_nb`, made once per run by the loop. Every entry a row reads it has
+    written first for that row, so the integrator's scratch can serve as ``truth``."""
+
+    truth: TruthScratch
+    """The work arrays of :func:`~gnbverify.dynamics.truth.diagnostics_into_nb`."""
+    wheel_torque: np.ndarray
+    """``(MAX_WHEELS,)``: the wheel torques the actuators deliver."""
+    dipole: np.ndarray
+    """``(3,)``: the dipole they deliver."""
+    theta: np.ndarray
+    """``(3,)``: the knowledge error's rotation vector."""
+    a_desired: np.ndarray
+    """``(3, 3)``: the desired attitude matrix."""
+
+
 @njit(cache=True)
 def _angle(u, v):
     c = (u[0] * v[0] + u[1] * v[1] + u[2] * v[2]) / np.sqrt(dot3_nb(u, u) * dot3_nb(v, v))
     return np.arccos(min(1.0, max(-1.0, c)))
 
 
+@njit(cache=True, inline="always")
+def _angle3(x, y, z, v):
+    """:func:`_angle` of the vector ``(x, y, z)`` and ``v``, the same operations, without an array."""
+    c = (x * v[0] + y * v[1] + z * v[2]) / np.sqrt((x * x + y * y + z * z) * dot3_nb(v, v))
+    return np.arccos(min(1.0, max(-1.0, c)))
+
+
+@njit(cache=True, inline="always")
+def _body_to_eci(a, v_body):
+    """``A^T v`` as three scalars (the operations of ``matvec3_into_nb(a.T, v)``)."""
+    return (a[0, 0] * v_body[0] + a[1, 0] * v_body[1] + a[2, 0] * v_body[2],
+            a[0, 1] * v_body[0] + a[1, 1] * v_body[1] + a[2, 1] * v_body[2],
+            a[0, 2] * v_body[0] + a[1, 2] * v_body[1] + a[2, 2] * v_body[2])
+
+
 @njit(cache=True)
-def target_visible_nb(r_eci, sun_dir, target_eci, q_desired, st_boresight_body, st_sun_exclusion, mission):
+def target_visible_nb(r_eci, sun_dir, target_eci, q_desired, st_boresight_body, st_sun_exclusion, mission,
+                      a_desired):
     """Is the target observable: line of sight clears the Earth + ``earth_limb_margin``, the Sun is
-    outside the camera's exclusion angle, and outside the star tracker's at the desired attitude."""
+    outside the camera's exclusion angle, and outside the star tracker's at the desired attitude
+    (its matrix into the work array ``a_desired``)."""
     rn = np.sqrt(dot3_nb(r_eci, r_eci))
-    nadir = -r_eci / rn
     limb = np.arcsin(min(1.0, (R_EARTH + mission.earth_limb_margin) / rn))
-    if _angle(target_eci, nadir) <= limb:
+    if _angle3(-r_eci[0] / rn, -r_eci[1] / rn, -r_eci[2] / rn, target_eci) <= limb:
         return False
     if _angle(target_eci, sun_dir) <= mission.camera_sun_exclusion:
         return False
-    a_d = quat_to_dcm_nb(q_desired)
-    st_eci = matvec3_nb(a_d.T, st_boresight_body)
-    return _angle(st_eci, sun_dir) > st_sun_exclusion
+    quat_to_dcm_into_nb(q_desired, a_desired)
+    x, y, z = _body_to_eci(a_desired, st_boresight_body)
+    return _angle3(x, y, z, sun_dir) > st_sun_exclusion
 
 
 @njit(cache=True)
@@ -237,28 +269,31 @@ def observe_nb(t, state, at_tick, truth, sensors, fs, cmd, mission, peaks, hold)
     a = at_tick.a_body_eci
     k = scheduled_target_nb(t, mission.target_start)
     if k >= 0:
-        e = _angle(matvec3_nb(a.T, mission.camera_boresight_body), mission.target_eci[k])
+        x, y, z = _body_to_eci(a, mission.camera_boresight_body)
+        e = _angle3(x, y, z, mission.target_eci[k])
         p.pointing_error = max(p.pointing_error, e)
         hold[0].pointing_error = max(hold[0].pointing_error, e)
     ke = quat_error_angle_nb(fs.q_est, q)
     p.knowledge_error = max(p.knowledge_error, ke)
     hold[0].knowledge_error = max(hold[0].knowledge_error, ke)
-    st_angle = _angle(matvec3_nb(a.T, sensors.star_tracker.boresight_body), at_tick.sun_dir)
+    x, y, z = _body_to_eci(a, sensors.star_tracker.boresight_body)
+    st_angle = _angle3(x, y, z, at_tick.sun_dir)
     p.st_sun_angle = min(p.st_sun_angle, st_angle)
     if st_angle < p.st_sun_angle_sunlit and at_tick.illumination > 0.0:
         p.st_sun_angle_sunlit = st_angle
 
 
 @njit(cache=True)
-def log_row_nb(row, state, at_tick, truth, sensors, so, fs, cmd, mission, hold):
+def log_row_nb(row, state, at_tick, truth, sensors, so, fs, cmd, mission, hold, scratch):
     """Fill the :data:`LOG_ROW` record ``row`` at the sensor record's time (the observer's view;
-    ``at_tick`` the state's environment, :data:`~gnbverify.simulation.sensing.TRUTH_AT_TICK`)."""
+    ``at_tick`` the state's environment at that time, :data:`~gnbverify.simulation.sensing.TRUTH_AT_TICK`,
+    whose field the diagnostics take), in the work arrays ``scratch`` (:class:`LogScratch`)."""
     t = so.t
     nw = truth.params.n_wheels
-    diags = np.zeros(1, dtype=DIAGNOSTICS)
-    tau = np.empty(nw)
-    m = np.empty(3)
-    diagnostics_nb(t, state, cmd, truth.dt[fs.mode], truth.flags, truth.params, truth.eph, truth.atm, diags, tau, m)
+    diags = scratch.truth.diags
+    tau = scratch.wheel_torque
+    diagnostics_into_nb(t, state, cmd, truth.dt[fs.mode], truth.flags, truth.params, truth.eph, truth.atm, diags,
+                        tau, scratch.dipole, at_tick.b_eci, scratch.truth)
     r = state[I_R : I_R + 3]
     q = state[I_Q : I_Q + 4]
     w = state[I_W : I_W + 3]
@@ -293,37 +328,44 @@ def log_row_nb(row, state, at_tick, truth, sensors, so, fs, cmd, mission, hold):
     cam = mission.camera_boresight_body
     st_boresight = sensors.star_tracker.boresight_body
     a = at_tick.a_body_eci
-    cam_eci = matvec3_nb(a.T, cam)
-    row.st_sun_angle = _angle(matvec3_nb(a.T, st_boresight), sun_dir)
-    row.camera_sun_angle = _angle(cam_eci, sun_dir)
+    cx, cy, cz = _body_to_eci(a, cam)
+    x, y, z = _body_to_eci(a, st_boresight)
+    row.st_sun_angle = _angle3(x, y, z, sun_dir)
+    row.camera_sun_angle = _angle3(cx, cy, cz, sun_dir)
 
     # knowledge error: rotation A_est A_true^T, split about / across the camera boresight
-    theta = quat_error_rotvec_nb(fs.q_est, q)
+    theta = scratch.theta
+    quat_error_rotvec_into_nb(fs.q_est, q, theta)
     about = dot3_nb(theta, cam)
-    cross = theta - about * cam
+    x, y, z = theta[0] - about * cam[0], theta[1] - about * cam[1], theta[2] - about * cam[2]
     row.knowledge_error = np.sqrt(dot3_nb(theta, theta))
     row.knowledge_about = abs(about)
-    row.knowledge_cross = np.sqrt(dot3_nb(cross, cross))
+    row.knowledge_cross = np.sqrt(x * x + y * y + z * z)
 
     row.knowledge_error_peak = hold[0].knowledge_error
     row.pointing_error_peak = hold[0].pointing_error if k >= 0 else np.nan
     hold[0].knowledge_error = 0.0
     hold[0].pointing_error = 0.0
     if k >= 0:
-        row.pointing_error = _angle(cam_eci, mission.target_eci[k])
+        row.pointing_error = _angle3(cx, cy, cz, mission.target_eci[k])
         row.attitude_error = quat_error_angle_nb(q, mission.q_desired[k])
         row.target_visible = 1.0 if target_visible_nb(r, sun_dir, mission.target_eci[k], mission.q_desired[k],
                                                       st_boresight, sensors.star_tracker.sun_exclusion,
-                                                      mission) else 0.0
+                                                      mission, scratch.a_desired) else 0.0
     else:
         row.pointing_error = np.nan
         row.attitude_error = np.nan
         row.target_visible = 0.0
-    h_body = matvec3_nb(truth.params.inertia, w)
+    inertia = truth.params.inertia
+    axes = truth.params.wheel_axes
+    hx = inertia[0, 0] * w[0] + inertia[0, 1] * w[1] + inertia[0, 2] * w[2]
+    hy = inertia[1, 0] * w[0] + inertia[1, 1] * w[1] + inertia[1, 2] * w[2]
+    hz = inertia[2, 0] * w[0] + inertia[2, 1] * w[1] + inertia[2, 2] * w[2]
     for j in range(nw):
-        for i in range(3):
-            h_body[i] += truth.params.wheel_axes[i, j] * h[j]
-    row.h_body = np.sqrt(dot3_nb(h_body, h_body))
+        hx += axes[0, j] * h[j]
+        hy += axes[1, j] * h[j]
+        hz += axes[2, j] * h[j]
+    row.h_body = np.sqrt(hx * hx + hy * hy + hz * hz)
     hmax = 0.0
     for j in range(MAX_WHEELS):
         row.h_wheel[j] = h[j] if j < nw else np.nan
@@ -351,11 +393,13 @@ def run_closed_loop_nb(state, truth, sensors, noise, fsw, mission, log, k0, k1):
     sensed = np.zeros(1, dtype=SENSOR_OUTPUTS)
     at_tick = np.zeros(1, dtype=TRUTH_AT_TICK)
     scratch = truth_scratch_nb(state.shape[0])  # the integrator's work arrays, reused by every tick
+    sense_scratch = sense_scratch_nb(sensors, noise)
+    log_scratch = LogScratch(scratch, np.empty(MAX_WHEELS), np.empty(3), np.empty(3), np.empty((3, 3)))
     dt_fsw = truth.dt_fsw
     for k in range(k0, k1):
         t = k * dt_fsw
         truth_at_tick_nb(t, state, truth, at_tick[0])
-        sense_nb(t, k, state, at_tick[0], truth, sensors, noise, cmd, sensed[0])
+        sense_nb(t, k, state, at_tick[0], truth, sensors, noise, cmd, sensed[0], sense_scratch)
         previous = fs.mode
         reason = flight_software_tick_nb(sensed[0], fs, fsw.params, fsw.onboard, cmd, work)
         if reason >= 0:
@@ -369,7 +413,7 @@ def run_closed_loop_nb(state, truth, sensors, noise, fsw, mission, log, k0, k1):
         observe_nb(t, state, at_tick[0], truth, sensors, fs, cmd, mission, log.peaks, log.hold)
         if k % log.every == 0 and counts.rows < log.rows.shape[0]:
             log_row_nb(log.rows[counts.rows], state, at_tick[0], truth, sensors, sensed[0], fs, cmd, mission,
-                       log.hold)
+                       log.hold, log_scratch)
             counts.rows += 1
         # the truth step of the mode the tick left the software in (it changes only here, at a tick)
         integrate_with_scratch_nb(state, t, truth.dt[fs.mode], truth.n_sub[fs.mode], cmd, truth.flags, truth.params,

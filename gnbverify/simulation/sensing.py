@@ -100,6 +100,7 @@ TRUTH_AT_TICK = np.dtype([
     ("a_body_eci", np.float64, (3, 3)),
     ("sun_eci", np.float64, 3),
     ("sun_dir", np.float64, 3),
+    ("moon_eci", np.float64, 3),
     ("moon_dir", np.float64, 3),
     ("illumination", np.float64),
     ("b_eci", np.float64, 3),
@@ -107,7 +108,7 @@ TRUTH_AT_TICK = np.dtype([
 ], align=True)
 """The truth's environment at a tick, evaluated once (:func:`truth_at_tick_nb`) for every reader
 of it on the truth side (the sensors, the observer, the log): the true attitude matrix, the
-Earth-to-Sun vector [m], the unit Sun and Moon directions from the spacecraft, the visible solar
+Earth-to-Sun and Earth-to-Moon vectors [m], the unit Sun and Moon directions from the spacecraft, the visible solar
 fraction, the true field [T] and the observer's velocity relative to the solar-system barycentre
 [m/s] (the Earth's plus the orbital; for aberration). ECI (J2000) axes. It never reaches the flight
 software."""
@@ -132,23 +133,46 @@ def truth_at_tick_nb(t: float, state: np.ndarray, truth: Truth, out: np.void) ->
     earth_velocity_eci_into_nb(eph, t, out.v_obs_eci)
     for i in range(3):
         out.v_obs_eci[i] += state[I_V + i]
-    moon_eci = np.empty(3)
     sun_eci_into_nb(eph, t, out.sun_eci)
-    moon_eci_into_nb(eph, t, moon_eci)
+    moon_eci_into_nb(eph, t, out.moon_eci)
     unit_from_to_into_nb(r, out.sun_eci, out.sun_dir)
-    unit_from_to_into_nb(r, moon_eci, out.moon_dir)
+    unit_from_to_into_nb(r, out.moon_eci, out.moon_dir)
     out.illumination = illumination_nb(r, out.sun_eci, (truth.flags >> SHADOW_SHIFT) & 3)
     field_eci_nb(t, r, truth.params, eph, out.b_eci)
 
 
+class SenseScratch(NamedTuple):
+    """Work arrays of :func:`sense_nb` (:func:`sense_scratch_nb`), owned by the caller so that a loop
+    sampling the sensors once per tick allocates them once. Every entry a call reads it has written
+    first in the same call: a reused scratch gives the same record as a new one."""
+
+    face_s_body: np.ndarray
+    """``(k, 3)``: each Sun sensor's vector."""
+    face_valid: np.ndarray
+    """``(k,)`` bool: which Sun sensors see the Sun."""
+    torquers: np.ndarray
+    """``(3,)``: the torquers' dipole the magnetometer sees [A m^2]."""
+    st_eci: np.ndarray
+    """``(max_tracked, 3)``: the tracked stars' catalogue directions."""
+
+
+@njit(cache=True)
+def sense_scratch_nb(sensors: SensorModels, noise: SensorNoise) -> SenseScratch:
+    """A :class:`SenseScratch` for these sensors and noise draws."""
+    n_faces = sensors.sun.normals_body.shape[0]
+    return SenseScratch(np.empty((n_faces, 3)), np.empty(n_faces, dtype=np.bool_), np.empty(3),
+                        np.empty((noise.star_tracker.shape[1], 3)))
+
+
 @njit(cache=True)
 def sense_nb(t: float, k: int, state: np.ndarray, at_tick: np.void, truth: Truth, sensors: SensorModels,
-             noise: SensorNoise, cmd: np.void, out: np.void) -> None:
+             noise: SensorNoise, cmd: np.void, out: np.void, scratch: SenseScratch) -> None:
     """Sample every sensor at tick ``k`` (time ``t``) on the true ``state`` and its environment
     ``at_tick`` (:data:`TRUTH_AT_TICK`, :func:`truth_at_tick_nb`) into the :data:`SENSOR_OUTPUTS`
-    record ``out`` (module docstring). The magnetometer samples while the torquers are off when
-    they are duty-cycled (``cmd.dipole_on_fraction < 1``, the commands held from the last tick);
-    otherwise it sees their field."""
+    record ``out`` (module docstring), in the work arrays ``scratch`` (:func:`sense_scratch_nb`).
+    The magnetometer samples while the torquers are off when they are duty-cycled
+    (``cmd.dipole_on_fraction < 1``, the commands held from the last tick); otherwise it sees
+    their field."""
     r = state[I_R : I_R + 3]
     v = state[I_V : I_V + 3]
     omega = state[I_W : I_W + 3]
@@ -157,17 +181,18 @@ def sense_nb(t: float, k: int, state: np.ndarray, at_tick: np.void, truth: Truth
     illumination = at_tick.illumination
 
     out.t = t
-    n_faces = sensors.sun.normals_body.shape[0]
-    face_s = np.empty((n_faces, 3))
-    face_ok = np.empty(n_faces, dtype=np.bool_)
-    n_sun = sun_sensors_measure_nb(a, sun_dir, illumination, sensors.sun, noise.sun[k], out.sun_body, face_s, face_ok)
+    n_sun = sun_sensors_measure_nb(a, sun_dir, illumination, sensors.sun, noise.sun[k], out.sun_body,
+                                   scratch.face_s_body, scratch.face_valid)
     out.sun_valid = n_sun > 0
-    torquers = np.zeros(3)
+    torquers = scratch.torquers
     if cmd.dipole_on_fraction >= 1.0:
         true_dipole_into_nb(cmd.dipole, truth.params, torquers)
+    else:
+        for i in range(3):
+            torquers[i] = 0.0
     magnetometer_measure_nb(a, at_tick.b_eci, torquers, sensors.magnetometer, noise.magnetometer[k], out.mag_body)
     m = noise.star_tracker.shape[1]
-    st_eci = np.empty((m, 3))
+    st_eci = scratch.st_eci
     status, n_st = star_tracker_vectors_nb(a, omega, r, sun_dir, at_tick.moon_dir, illumination, t,
                                            sensors.star_tracker, noise.star_tracker[k], out.st_body[:m], st_eci,
                                            out.st_id[:m], at_tick.v_obs_eci)
