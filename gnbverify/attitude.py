@@ -171,19 +171,19 @@ def quat_derivative(q: ArrayLike, omega_body: ArrayLike) -> np.ndarray:
 from numba import njit  # noqa: E402
 
 
+@njit(cache=True, inline="always")
+def dcm_scalars_nb(q1: float, q2: float, q3: float, q4: float) -> tuple:
+    """The nine entries of ``A(q)`` (M&C eq. 2.125), row by row, as scalars (no array)."""
+    return (q1 * q1 - q2 * q2 - q3 * q3 + q4 * q4, 2.0 * (q1 * q2 + q3 * q4), 2.0 * (q1 * q3 - q2 * q4),
+            2.0 * (q1 * q2 - q3 * q4), -q1 * q1 + q2 * q2 - q3 * q3 + q4 * q4, 2.0 * (q2 * q3 + q1 * q4),
+            2.0 * (q1 * q3 + q2 * q4), 2.0 * (q2 * q3 - q1 * q4), -q1 * q1 - q2 * q2 + q3 * q3 + q4 * q4)
+
+
 @njit(cache=True)
 def quat_to_dcm_into_nb(q: np.ndarray, a: np.ndarray) -> None:
     """Compiled :func:`quat_to_dcm` for one unit quaternion (M&C eq. 2.125), into the 3x3 ``a``."""
-    q1, q2, q3, q4 = q[0], q[1], q[2], q[3]
-    a[0, 0] = q1 * q1 - q2 * q2 - q3 * q3 + q4 * q4
-    a[0, 1] = 2.0 * (q1 * q2 + q3 * q4)
-    a[0, 2] = 2.0 * (q1 * q3 - q2 * q4)
-    a[1, 0] = 2.0 * (q1 * q2 - q3 * q4)
-    a[1, 1] = -q1 * q1 + q2 * q2 - q3 * q3 + q4 * q4
-    a[1, 2] = 2.0 * (q2 * q3 + q1 * q4)
-    a[2, 0] = 2.0 * (q1 * q3 + q2 * q4)
-    a[2, 1] = 2.0 * (q2 * q3 - q1 * q4)
-    a[2, 2] = -q1 * q1 - q2 * q2 + q3 * q3 + q4 * q4
+    (a[0, 0], a[0, 1], a[0, 2], a[1, 0], a[1, 1], a[1, 2],
+     a[2, 0], a[2, 1], a[2, 2]) = dcm_scalars_nb(q[0], q[1], q[2], q[3])
 
 
 @njit(cache=True)
@@ -247,7 +247,7 @@ def dcm_to_quat_into_nb(a: np.ndarray, q: np.ndarray) -> None:
 
 
 @njit(cache=True, inline="always")
-def _error_quat_nb(p: np.ndarray, q: np.ndarray) -> tuple[float, float, float, float]:
+def quat_error_scalars_nb(p: np.ndarray, q: np.ndarray) -> tuple[float, float, float, float]:
     """``dq = p ⊗ q^-1`` as four scalars: :func:`quat_multiply_into_nb` of ``p`` and
     :func:`quat_conjugate_into_nb` of ``q``, the same operations in the same order, without arrays."""
     c0, c1, c2, c3 = -q[0], -q[1], -q[2], q[3]
@@ -267,7 +267,7 @@ def quat_error_rotvec_into_nb(p: np.ndarray, q: np.ndarray, out: np.ndarray) -> 
     The compiled twin of :func:`quat_angle_between` (its norm); robust near zero, where the
     paper's ``acos((tr A_e - 1) / 2)`` (eq. pointingerror) loses all precision.
     """
-    d0, d1, d2, d3 = _error_quat_nb(p, q)
+    d0, d1, d2, d3 = quat_error_scalars_nb(p, q)
     s = np.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
     out[0] = 0.0
     out[1] = 0.0
@@ -282,7 +282,7 @@ def quat_error_rotvec_into_nb(p: np.ndarray, q: np.ndarray, out: np.ndarray) -> 
 @njit(cache=True)
 def quat_error_angle_nb(p: np.ndarray, q: np.ndarray) -> float:
     """Angle [rad] of the rotation taking attitude ``q`` to ``p`` (norm of :func:`quat_error_rotvec_into_nb`)."""
-    d0, d1, d2, d3 = _error_quat_nb(p, q)
+    d0, d1, d2, d3 = quat_error_scalars_nb(p, q)
     return 2.0 * np.arctan2(np.sqrt(d0 * d0 + d1 * d1 + d2 * d2), abs(d3))
 
 

@@ -9,6 +9,7 @@ from gnbverify import attitude as att
 from gnbverify.estimation import TRIAD_MIN_SEPARATION_RAD, Source, determine_attitude, propagate_quaternion
 from gnbverify.estimation.triad import triad
 from gnbverify.estimation.logic import determine_attitude_into_nb
+from gnbverify.estimation.wahba import quest_work_size
 from gnbverify.estimation.rates import propagate_quat_nb
 
 Q_TRUE = att.quat_normalize(np.array([0.3, -0.5, 0.2, 0.78]))
@@ -109,6 +110,7 @@ def _eclipse_pass(q0, omega_true, omega_est, s_eci, b_eci, stars_eci, n, eclipse
     q_true = q0.copy()
     q_est = q0.copy()
     q_new = np.empty(4)
+    work = np.empty(stars_eci.shape[0] + quest_work_size(stars_eci.shape[0]))
     sources = np.zeros(n, dtype=np.int64)
     errors = np.zeros(n)
     for k in range(n):
@@ -117,7 +119,7 @@ def _eclipse_pass(q0, omega_true, omega_est, s_eci, b_eci, stars_eci, n, eclipse
         src = determine_attitude_into_nb(
             a @ s_eci, not (eclipse_from <= k < eclipse_to), s_eci, a @ b_eci, True, b_eci,
             stars_eci @ a.T, stars_eci, stars_eci.shape[0], False, True, q_est, True, omega_est, 1.0,
-            TRIAD_MIN_SEPARATION_RAD, q_new,
+            TRIAD_MIN_SEPARATION_RAD, q_new, work,
         )
         q_est[:] = q_new
         sources[k] = src

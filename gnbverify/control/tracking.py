@@ -18,8 +18,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from ..attitude import (quat_conjugate_into_nb, quat_conjugate_nb, quat_multiply_into_nb, quat_multiply_nb,
-                        quat_to_dcm_into_nb, quat_to_dcm_nb)
+from ..attitude import dcm_scalars_nb, quat_conjugate_nb, quat_error_scalars_nb, quat_multiply_nb, quat_to_dcm_nb
 
 
 def gains_for(natural_frequency: float, damping: float, inertia: float) -> tuple[float, float]:
@@ -54,18 +53,15 @@ def tracking_torque_into_nb(
     Wie, Weiss & Arapostathis, J. Guid. 12(3), 1989). Small errors are unaffected, so the tracking
     loop keeps its designed bandwidth. Zero gives the paper's law exactly.
     """
-    # the closed loop calls this at every tick: its vectors in two blocks (a heap allocation costs
-    # about 30 ns), the arithmetic componentwise
-    quats = np.empty((2, 4))
-    vecs = np.empty((6, 3))
-    q_d_inv, dq = quats[0], quats[1]
-    a_e, w_d, acc_d, jw = vecs[:3], vecs[3], vecs[4], vecs[5]  # A_e, A_e omega_d, A_e omega_d', J omega
-    quat_conjugate_into_nb(q_d, q_d_inv)
-    quat_multiply_into_nb(q, q_d_inv, dq)  # A(dq) = A(q) A(q_d)^T = A_e
-    quat_to_dcm_into_nb(dq, a_e)
-    for i in range(3):
-        w_d[i] = a_e[i, 0] * omega_d[0] + a_e[i, 1] * omega_d[1] + a_e[i, 2] * omega_d[2]
-        acc_d[i] = a_e[i, 0] * omega_d_dot[0] + a_e[i, 1] * omega_d_dot[1] + a_e[i, 2] * omega_d_dot[2]
+    # the closed loop calls this at every tick: scalars throughout (a heap allocation costs about 30 ns)
+    d0, d1, d2, d3 = quat_error_scalars_nb(q, q_d)  # dq = q ⊗ q_d^-1, A(dq) = A(q) A(q_d)^T = A_e
+    a00, a01, a02, a10, a11, a12, a20, a21, a22 = dcm_scalars_nb(d0, d1, d2, d3)
+    w, wd = omega_d, omega_d_dot
+    w_d = (a00 * w[0] + a01 * w[1] + a02 * w[2], a10 * w[0] + a11 * w[1] + a12 * w[2],
+           a20 * w[0] + a21 * w[1] + a22 * w[2])  # A_e omega_d
+    acc_d = (a00 * wd[0] + a01 * wd[1] + a02 * wd[2], a10 * wd[0] + a11 * wd[1] + a12 * wd[2],
+             a20 * wd[0] + a21 * wd[1] + a22 * wd[2])  # A_e omega_d'
+    dq = (d0, d1, d2, d3)
     ex, ey, ez = omega_body[0] - w_d[0], omega_body[1] - w_d[1], omega_body[2] - w_d[2]
     scale = 4.0 * dq[3]
     if max_slew_rate > 0.0:
@@ -77,8 +73,9 @@ def tracking_torque_into_nb(
     fy = acc_d[1] - (ez * w_d[0] - ex * w_d[2])
     fz = acc_d[2] - (ex * w_d[1] - ey * w_d[0])
     wx, wy, wz = omega_body[0], omega_body[1], omega_body[2]
-    for i in range(3):
-        jw[i] = inertia[i, 0] * wx + inertia[i, 1] * wy + inertia[i, 2] * wz
+    jw = (inertia[0, 0] * wx + inertia[0, 1] * wy + inertia[0, 2] * wz,
+          inertia[1, 0] * wx + inertia[1, 1] * wy + inertia[1, 2] * wz,
+          inertia[2, 0] * wx + inertia[2, 1] * wy + inertia[2, 2] * wz)  # J omega
     for i in range(3):
         out[i] = inertia[i, 0] * fx + inertia[i, 1] * fy + inertia[i, 2] * fz
     gx, gy, gz = wy * jw[2] - wz * jw[1], wz * jw[0] - wx * jw[2], wx * jw[1] - wy * jw[0]  # omega x J omega

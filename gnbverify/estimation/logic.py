@@ -26,7 +26,7 @@ from numba import njit
 from gnbverify.estimation.rates import propagate_quat_into_nb
 from gnbverify.estimation.sources import Source
 from gnbverify.estimation.triad import MIN_SEPARATION_RAD, triad_into_nb
-from gnbverify.estimation.wahba import quest_into_nb
+from gnbverify.estimation.wahba import quest_in_work_nb, quest_work_size
 
 
 TRIAD_MIN_SEPARATION_RAD = float(np.deg2rad(5.0))
@@ -54,9 +54,12 @@ def determine_attitude_into_nb(
     dt: float,
     min_sun_mag_separation_rad: float,
     q: np.ndarray,
+    work: np.ndarray,
 ) -> int:
     """One tick of the selection logic (module doc): writes the quaternion into ``q`` (not
     ``q_prev``: a solver that refuses its problem leaves NaN there) and returns its source.
+    ``work``: scratch of at least ``k + quest_work_size(k)`` for ``k`` stars
+    (:func:`~gnbverify.estimation.wahba.quest_work_size`; the equal weights and QUEST's arrays).
 
     ``s_body``/``s_eci``: measured and reference Sun directions; ``b_body``/``b_eci``: measured and
     model magnetic field (any scale); ``star_body``/``star_eci`` (k, 3): tracked star directions
@@ -65,7 +68,9 @@ def determine_attitude_into_nb(
     """
     if star_tracker_enabled and star_valid and star_count >= 2:
         n = min(star_count, star_body.shape[0])
-        if quest_into_nb(star_body[:n], star_eci[:n], np.ones(n), MIN_SEPARATION_RAD, q):
+        weights = work[:n]
+        weights[:] = 1.0
+        if quest_in_work_nb(star_body[:n], star_eci[:n], weights, MIN_SEPARATION_RAD, q, work[n:]):
             return Source.QUEST
     if sun_valid and mag_valid:
         if triad_into_nb(b_body, s_body, b_eci, s_eci, min_sun_mag_separation_rad, q):
@@ -104,6 +109,7 @@ def determine_attitude(
     if [v.shape for v in vec] != [(3,)] * 4 + [(4,), (3,)]:
         raise ValueError("vectors must have shape (3,) and q_prev shape (4,)")
     q = np.empty(4)
+    k = star_body.shape[0]
     source = determine_attitude_into_nb(
         vec[0],
         bool(sun_valid),
@@ -122,5 +128,6 @@ def determine_attitude(
         float(dt),
         float(min_sun_mag_separation_rad),
         q,
+        np.empty(k + quest_work_size(k)),
     )
     return q, int(source)

@@ -261,6 +261,18 @@ def _q_method_into_nb(bm: np.ndarray, q: np.ndarray) -> bool:
     return ok
 
 
+QUEST_WORK_PER_VECTOR = 6
+"""Floats of QUEST's work array per vector (its unit vectors in both frames)."""
+QUEST_WORK_FIXED = 66
+"""Floats of QUEST's work array for the matrices (6 x 3 x 3) and the quaternions (3 x 4)."""
+
+
+@njit(cache=True)
+def quest_work_size(n: int) -> int:
+    """Length of the work array :func:`quest_in_work_nb` needs for ``n`` vectors."""
+    return QUEST_WORK_PER_VECTOR * n + QUEST_WORK_FIXED
+
+
 @njit(cache=True)
 def quest_into_nb(b: np.ndarray, r: np.ndarray, w: np.ndarray, min_separation_rad: float, q: np.ndarray) -> bool:
     """QUEST quaternion (ECI to body) from body ``b`` (n,3), ECI ``r`` (n,3), weights ``w`` (n,), into ``q``.
@@ -270,15 +282,23 @@ def quest_into_nb(b: np.ndarray, r: np.ndarray, w: np.ndarray, min_separation_ra
     eigenvalue; the symmetric eigen-decomposition instead where the quartic's slope at its root is
     below :data:`QUEST_MIN_SLOPE` (module doc). Writes ``q`` with ``q4 >= 0`` and returns ``ok``;
     ``ok`` False (``q`` NaN) on degenerate input, exactly as :func:`davenport_nb`.
+    :func:`quest_in_work_nb` in a new work array.
     """
+    return quest_in_work_nb(b, r, w, min_separation_rad, q, np.empty(quest_work_size(b.shape[0])))
+
+
+@njit(cache=True)
+def quest_in_work_nb(b: np.ndarray, r: np.ndarray, w: np.ndarray, min_separation_rad: float, q: np.ndarray,
+                     work: np.ndarray) -> bool:
+    """:func:`quest_into_nb` in the caller's ``work`` array (at least :func:`quest_work_size` of
+    ``n``; the flight software's, made once per run), which it writes before it reads."""
     n = b.shape[0]
-    # the solution's vectors and matrices in three blocks (the flight software calls this at
-    # every tick; a heap allocation costs about 30 ns): the unit vectors; the profile B, and S
-    # and the rows z, S z, S^2 z of the frame solved in and of a frame turned by 180 deg (with
-    # its B); the closed-form vectors of the two frames and the turn's quaternion
-    units = np.empty((2, n, 3))
-    mats = np.empty((6, 3, 3))
-    vecs = np.empty((3, 4))
+    # the solution's vectors and matrices as views of the work array: the unit vectors; the
+    # profile B, and S and the rows z, S z, S^2 z of the frame solved in and of a frame turned by
+    # 180 deg (with its B); the closed-form vectors of the two frames and the turn's quaternion
+    units = work[: 6 * n].reshape((2, n, 3))
+    mats = work[6 * n : 6 * n + 54].reshape((6, 3, 3))
+    vecs = work[6 * n + 54 : 6 * n + 66].reshape((3, 4))
     bm, s, zv, bt, s_t, zv_t = mats[0], mats[1], mats[2], mats[3], mats[4], mats[5]
     v, v_t = vecs[0], vecs[1]
     if not _attitude_profile_into_nb(b, r, w, min_separation_rad, units[0], units[1], bm):

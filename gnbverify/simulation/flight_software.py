@@ -88,7 +88,7 @@ from ..estimation.mekf import mekf_predict_nb, mekf_update_nb
 from ..estimation.rates import rate_backward_quat_into_nb
 from ..estimation.sources import Source
 from ..estimation.triad import triad_covariance_nb
-from ..estimation.wahba import quest_covariance_nb
+from ..estimation.wahba import QUEST_WORK_FIXED, QUEST_WORK_PER_VECTOR, quest_covariance_nb
 from ..sensors.aberration import aberrate_into_nb
 from ..sensors.star_tracker import TrackerStatus
 from .modes import Mode, Reason
@@ -296,13 +296,15 @@ FSW_WORK = np.dtype([
     ("j_omega", np.float64, 3),
     ("h_body", np.float64, 3),
     ("a_est", np.float64, (3, 3)),
+    ("attitude_work", np.float64, MAX_TRACKED + QUEST_WORK_PER_VECTOR * MAX_TRACKED + QUEST_WORK_FIXED),
 ], align=True)
 """The flight software's scratch for one tick (:func:`new_work`), kept so that a tick allocates
 almost nothing on the heap: the onboard references (position, velocity, Sun, field, the
 catalogue stars aberrated for the observer), the determined quaternion and its covariance, the
 torque the software knows it applied, the raw differenced rate and the propagated rate's
-derivative, the wheel momenta, the field direction and its derivatives, the body momentum and
-the estimate's attitude matrix. Nothing in it survives a tick: every field is
+derivative, the wheel momenta, the field direction and its derivatives, the body momentum,
+the estimate's attitude matrix and attitude determination's work array (the stars' equal weights
+and QUEST's vectors and matrices). Nothing in it survives a tick: every field is
 written before it is read."""
 
 COMMANDS = ACTUATOR_COMMANDS
@@ -505,7 +507,7 @@ def flight_software_tick_nb(so, fs, fp, onboard, cmd, work) -> int:
     q_meas = work.q_meas
     src = determine_attitude_into_nb(
         s_body, so.sun_valid, s_ref, b_body, True, b_ref, st_body, st_eci, n_st, so.st_status == TrackerStatus.OK,
-        True, fs.q_est, fs.estimate_valid, fs.omega_est, dt, fp.triad_min_separation, q_meas,
+        True, fs.q_est, fs.estimate_valid, fs.omega_est, dt, fp.triad_min_separation, q_meas, work.attitude_work,
     )
     r_meas = work.r_meas
     r_meas[:, :] = 0.0
