@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from numba import njit
 
 from gnbverify import attitude as att
 from gnbverify.constants import R_EARTH
@@ -16,6 +17,10 @@ from gnbverify.sensors.star_tracker import (
     StarTracker,
     StarTrackerParams,
     TrackerStatus,
+    _COS_EDGE_STEP,
+    _N_EDGE,
+    _SIN_EDGE_STEP,
+    _unit_normal_nb,
     earth_blinds_nb,
     sunlit_earth_in_cone_nb,
 )
@@ -315,6 +320,100 @@ def test_the_search_stopped_above_a_level_tells_the_same_as_the_full_search(up, 
     assert (stopped > level) == (full > level)
     if stopped != full:
         assert level < stopped <= full
+
+
+@njit(cache=True)
+def _reference_sunlit_nb(bx, by, bz, r_eci, sun_dir, half_angle, height):
+    """The search as first written (commit bff99e4): arccos/arcsin limits, every edge sample kept in
+    an array, the parabolic refinement on the best one and its neighbours. A frozen copy, so that
+    the faster search (cosine limits, early exit, the neighbours in locals) is pinned to it exactly."""
+    r1 = R_EARTH + height
+    rn = np.sqrt(r_eci[0] ** 2 + r_eci[1] ** 2 + r_eci[2] ** 2)
+    if rn <= r1:
+        return 1.0
+    hx, hy, hz = r_eci[0] / rn, r_eci[1] / rn, r_eci[2] / rn
+    sin_rho = r1 / rn
+    cos_rho = np.sqrt(1.0 - sin_rho * sin_rho)
+    cos_beta = -(bx * hx + by * hy + bz * hz)
+    beta = np.arccos(min(max(cos_beta, -1.0), 1.0))
+    if beta >= np.arcsin(sin_rho) + half_angle:
+        return NO_EARTH_IN_CONE
+    sn = np.sqrt(sun_dir[0] ** 2 + sun_dir[1] ** 2 + sun_dir[2] ** 2)
+    sx, sy, sz = sun_dir[0] / sn, sun_dir[1] / sn, sun_dir[2] / sn
+    cos_h, sin_h = np.cos(half_angle), np.sin(half_angle)
+    sr = sx * hx + sy * hy + sz * hz
+    if sr > sin_rho:
+        lx, ly, lz = r1 * sx - r_eci[0], r1 * sy - r_eci[1], r1 * sz - r_eci[2]
+        if lx * bx + ly * by + lz * bz >= cos_h * np.sqrt(lx * lx + ly * ly + lz * lz):
+            return 1.0
+    best = NO_EARTH_IN_CONE
+    e1x, e1y, e1z = bx + cos_beta * hx, by + cos_beta * hy, bz + cos_beta * hz
+    sin_beta = np.sqrt(e1x * e1x + e1y * e1y + e1z * e1z)
+    if sin_beta > 1e-12:
+        e1x, e1y, e1z = e1x / sin_beta, e1y / sin_beta, e1z / sin_beta
+    else:
+        e1x, e1y, e1z = _unit_normal_nb(hx, hy, hz)
+    e2x, e2y, e2z = hy * e1z - hz * e1y, hz * e1x - hx * e1z, hx * e1y - hy * e1x
+    num = cos_h - cos_rho * cos_beta
+    den = sin_rho * sin_beta
+    c_star = num / den if den > 1e-15 else (-2.0 if num <= 0.0 else 2.0)
+    if c_star <= 1.0:
+        c_star = max(c_star, -1.0)
+        s1 = sx * e1x + sy * e1y + sz * e1z
+        s2 = abs(sx * e2x + sy * e2y + sz * e2z)
+        if np.arctan2(s2, s1) <= np.arccos(c_star):
+            best = sin_rho * sr + cos_rho * np.sqrt(s1 * s1 + s2 * s2)
+        else:
+            best = sin_rho * sr + cos_rho * (c_star * s1 + np.sqrt(1.0 - c_star * c_star) * s2)
+    f1x, f1y, f1z = _unit_normal_nb(bx, by, bz)
+    f2x, f2y, f2z = by * f1z - bz * f1y, bz * f1x - bx * f1z, bx * f1y - by * f1x
+    vals = np.empty(_N_EDGE)
+    c, s = 1.0, 0.0
+    c_rr = rn * rn - r1 * r1
+    k_best = -1
+    for k in range(_N_EDGE):
+        ux = cos_h * bx + sin_h * (c * f1x + s * f2x)
+        uy = cos_h * by + sin_h * (c * f1y + s * f2y)
+        uz = cos_h * bz + sin_h * (c * f1z + s * f2z)
+        ru = r_eci[0] * ux + r_eci[1] * uy + r_eci[2] * uz
+        disc = ru * ru - c_rr
+        vals[k] = np.nan
+        if ru < 0.0 and disc >= 0.0:
+            t = -ru - np.sqrt(disc)
+            v = ((r_eci[0] + t * ux) * sx + (r_eci[1] + t * uy) * sy + (r_eci[2] + t * uz) * sz) / r1
+            vals[k] = v
+            if v > best:
+                best = v
+                k_best = k
+        c, s = c * _COS_EDGE_STEP - s * _SIN_EDGE_STEP, s * _COS_EDGE_STEP + c * _SIN_EDGE_STEP
+    if k_best >= 0:
+        vm, vp = vals[(k_best - 1) % _N_EDGE], vals[(k_best + 1) % _N_EDGE]
+        curv = 2.0 * vals[k_best] - vm - vp
+        if not (np.isnan(vm) or np.isnan(vp)) and curv > 0.0:
+            best = min(vals[k_best] + (vp - vm) ** 2 / (8.0 * curv), 1.0)
+    return best
+
+
+@settings(max_examples=2000, deadline=None)
+@given(unit_vectors(), unit_vectors(), st.floats(300e3, 2000e3), st.floats(5.0, 40.0),
+       st.floats(0.0, 1.2).filter(lambda d: abs(d - 1.0) > 1e-9), st.floats(0.0, 2.0 * np.pi))
+def test_the_sunlit_search_is_the_first_written_search_exactly(up, sun, altitude, half_deg, depth, azimuth):
+    """The full search (no ``stop_above``) returns exactly what the first, array-based version
+    returned (``_reference_sunlit_nb``), over boresights from the nadir to past the limb plus the cone
+    at every azimuth, so the edge refinement's bookkeeping (the best sample's neighbours, the wrap
+    around the circle) cannot drift. The two compare their angle limits differently (cosines
+    against arccos/arcsin), which can disagree only within a rounding of a limit: a boresight
+    exactly on the limb plus the cone (depth 1) is left out."""
+    r = (R_EARTH + altitude) * up
+    half = half_deg * DEG
+    rho = np.arcsin((R_EARTH + 100e3) / np.linalg.norm(r))
+    beta = depth * (rho + half)
+    e1 = _normal_to(up)
+    e2 = np.cross(up, e1)
+    f = np.cos(azimuth) * e1 + np.sin(azimuth) * e2
+    b = -np.cos(beta) * up + np.sin(beta) * f
+    got = sunlit_earth_in_cone_nb(*b, r, AU_M * sun, half, 100e3)
+    assert got == _reference_sunlit_nb(*b, r, AU_M * sun, half, 100e3)
 
 
 @settings(max_examples=300)
