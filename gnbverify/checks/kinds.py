@@ -16,6 +16,11 @@ Maxima and minima are exact at the flight-software tick: the loop keeps running 
 (:attr:`SimResult.peaks`) and, for the log, the largest pointing and knowledge errors since the
 previous row (``*_peak`` columns). Percentiles, RMS and windows are computed on the log (the
 scenario's log step).
+
+The checks read the log as numpy columns (``result.log``, a
+:class:`~gnbverify.simulation.result.TimeSeries`); a mask several checks of a case ask for (the
+modes, the scheduled time after an allowance, the imaging condition) is computed once per case
+(:meth:`~gnbverify.simulation.result.TimeSeries.shared`).
 """
 
 from __future__ import annotations
@@ -29,7 +34,7 @@ from pydantic import Field, model_validator
 from ..config.units import Angle, AngularMomentum, Duration
 from ..estimation.sources import SOURCES
 from ..simulation.modes import MODES
-from ..simulation.result import SimResult, column_si_scale
+from ..simulation.result import SimResult, TimeSeries, column_si_scale
 from . import metrics
 from .registry import CheckParams, MetricUndefined, check
 
@@ -87,8 +92,8 @@ class _Statistic(CheckParams):
         return "/".join(self.mode_set)
 
 
-def _in_modes(ts: pd.DataFrame, modes: tuple[str, ...]) -> np.ndarray:
-    return ts["mode"].isin(modes).to_numpy()
+def _in_modes(log: TimeSeries, modes: tuple[str, ...]) -> np.ndarray:
+    return log.isin("mode", modes)
 
 
 def scheduled_mask(t: np.ndarray, schedule: pd.DataFrame, acquisition: float) -> np.ndarray:
@@ -103,17 +108,33 @@ def scheduled_mask(t: np.ndarray, schedule: pd.DataFrame, acquisition: float) ->
     return mask
 
 
+def _scheduled(result: SimResult, acquisition: float) -> np.ndarray:
+    """:func:`scheduled_mask` of the case's log and schedule (computed once per case and allowance)."""
+    starts = tuple(np.asarray(result.schedule["start_s"], float).tolist())
+    return result.log.shared(("scheduled", starts, acquisition),
+                             lambda: scheduled_mask(result.log.values("t_s"), result.schedule, acquisition))
+
+
 def _mask(result: SimResult, p: _Statistic) -> np.ndarray:
-    ts = result.timeseries
     if p.during == "scheduled":
         if result.schedule.empty:
             raise MetricUndefined("during 'scheduled' needs a scenario with targets")
-        mask = scheduled_mask(ts["t_s"].to_numpy(float), result.schedule, p.acquisition)
+        mask = _scheduled(result, p.acquisition)
     else:
-        mask = _in_modes(ts, p.mode_set)
+        mask = _in_modes(result.log, p.mode_set)
     if p.sources is not None:
-        mask = mask & ts["ad_source"].isin(p.sources).to_numpy()
+        mask = mask & result.log.isin("ad_source", p.sources)
     return mask
+
+
+def _peaks(result: SimResult, modes: tuple[str, ...], column: str) -> np.ndarray:
+    """The per-mode running extremes of ``column`` (:attr:`SimResult.peaks`) of those of ``modes``
+    the case spent a tick in (``peaks.loc[seen, column]``)."""
+    index = result.peaks.index
+    seen = [m for m in modes if m in index]
+    if not seen:
+        return np.empty(0)
+    return result.peaks[column].to_numpy(float)[index.get_indexer(seen)]
 
 
 def _temporal(result: SimResult, column: str, p: _Statistic) -> float:
@@ -124,25 +145,23 @@ def _temporal(result: SimResult, column: str, p: _Statistic) -> float:
     (:attr:`SimResult.peaks`); over the scheduled time, the log's peak-hold column (a row holds the
     ticks since the previous row, so a slot's maximum may include up to one log step before the
     allowance ends: conservative by at most one log step)."""
-    ts = result.timeseries
     if p.statistic == "max" and p.during == "modes":
-        modes = [m for m in p.mode_set if m in result.peaks.index]
-        if not modes:
+        peak = _peaks(result, p.mode_set, column)
+        if not peak.size:
             return float("inf")
-        peak = result.peaks.loc[modes, column].to_numpy(float)
         return float(np.max(peak) * column_si_scale(column))
     mask = _mask(result, p)
     if not mask.any():
         return float("inf")
     name = column.replace("_deg", "_peak_deg").replace("_arcsec", "_peak_arcsec") if p.statistic == "max" else column
-    x = ts[name].to_numpy(float) * column_si_scale(name)
+    x = result.log.values(name) * column_si_scale(name)
     if np.isnan(x[mask]).any():
         raise MetricUndefined(f"{name} is NaN in the {p.reading}")
     if p.statistic == "max":
         return float(np.max(x[mask]))
     if p.statistic == "percentile":
         return float(np.percentile(x[mask], p.percentile))
-    return metrics.windowed_rms(ts["t_s"].to_numpy(float), x, mask, p.window)
+    return metrics.windowed_rms(result.log.values("t_s"), x, mask, p.window)
 
 
 def track_only(evaluate):
@@ -160,19 +179,17 @@ def track_only(evaluate):
 def _statistic_windows(result: SimResult, p: _Statistic) -> dict[str, np.ndarray]:
     """The plot's windows of a statistic: the scheduled time it reads (``during: scheduled``) and
     the attitude sources it is limited to (the modes it reads are shaded from ``modes``)."""
-    ts = result.timeseries
     out = {}
     if p.during == "scheduled" and not result.schedule.empty:
-        out[f"scheduled, after {p.acquisition / 60:g} min acquisition"] = scheduled_mask(
-            ts["t_s"].to_numpy(float), result.schedule, p.acquisition)
+        out[f"scheduled, after {p.acquisition / 60:g} min acquisition"] = _scheduled(result, p.acquisition)
     if p.sources is not None:
-        out[f"estimate from {'/'.join(p.sources)}"] = ts["ad_source"].isin(p.sources).to_numpy()
+        out[f"estimate from {'/'.join(p.sources)}"] = result.log.isin("ad_source", p.sources)
     return out
 
 
 def _column_series(column: str, label: str):
-    def series(ts: pd.DataFrame, _p: CheckParams) -> tuple[np.ndarray, str]:
-        return ts[column].to_numpy(float), label
+    def series(log: TimeSeries, _p: CheckParams) -> tuple[np.ndarray, str]:
+        return log.values(column), label
 
     return series
 
@@ -213,9 +230,9 @@ class KnowledgeParams(_Statistic):
         return self
 
 
-def _knowledge_series(ts: pd.DataFrame, p: KnowledgeParams) -> tuple[np.ndarray, str]:
+def _knowledge_series(log: TimeSeries, p: KnowledgeParams) -> tuple[np.ndarray, str]:
     col = _KNOWLEDGE_COLUMNS[p.component]
-    return ts[col].to_numpy(float), f"knowledge error (AKE, {p.component.replace('_', ' ')}) [arcsec]"
+    return log.values(col), f"knowledge error (AKE, {p.component.replace('_', ' ')}) [arcsec]"
 
 
 def _knowledge(result: SimResult, p: KnowledgeParams) -> float:
@@ -240,21 +257,24 @@ class WindowParams(CheckParams):
     """Only windows on this target (default: whichever target is scheduled)."""
 
 
-def _imaging(ts: pd.DataFrame, p: WindowParams) -> np.ndarray:
+def _imaging(log: TimeSeries, p: WindowParams) -> np.ndarray:
     """Samples where the camera images: the target observable, the boresight error under the
-    bound, and the attitude known from the star tracker."""
-    ok = (
-        ts["target_visible"].to_numpy(bool)
-        & (np.radians(ts["pointing_error_deg"].to_numpy(float)) < p.pointing_bound)
-        & (ts["ad_source"].to_numpy() == "QUEST")
-    )
-    if getattr(p, "target", None) is not None:
-        ok &= ts["target"].to_numpy() == p.target
-    return ok
+    bound, and the attitude known from the star tracker (computed once per case, bound and target)."""
+    target = getattr(p, "target", None)
+
+    def imaging() -> np.ndarray:
+        ok = (
+            log.values("target_visible", bool)
+            & (np.radians(log.values("pointing_error_deg")) < p.pointing_bound)
+            & log.isin("ad_source", ("QUEST",))
+        )
+        return ok if target is None else ok & log.isin("target", (target,))
+
+    return log.shared(("imaging", p.pointing_bound, target), imaging)
 
 
-def _imaging_series(ts: pd.DataFrame, p: WindowParams) -> tuple[np.ndarray, str]:
-    return _imaging(ts, p).astype(float), "imaging possible (1) or not (0)"
+def _imaging_series(log: TimeSeries, p: WindowParams) -> tuple[np.ndarray, str]:
+    return _imaging(log, p).astype(float), "imaging possible (1) or not (0)"
 
 
 @check("continuous_window", WindowParams, kind="time", compare=">=", series=_imaging_series)
@@ -263,9 +283,8 @@ def continuous_window(result: SimResult, p: WindowParams) -> float:
     interval (target observable, boresight error under ``pointing_bound``, attitude from the star
     tracker) that *starts* in the orbit. A window counts wholly for the orbit it starts in, so one
     that straddles an orbit boundary is not cut there (:func:`metrics.window_lengths_per_orbit`)."""
-    ts = result.timeseries
-    per_orbit = metrics.longest_window_per_orbit(ts["t_s"].to_numpy(float), _imaging(ts, p), result.orbit_period_s,
-                                                 p.start)
+    per_orbit = metrics.longest_window_per_orbit(result.log.values("t_s"), _imaging(result.log, p),
+                                                 result.orbit_period_s, p.start)
     if per_orbit.size == 0:
         raise MetricUndefined(f"no complete orbit after {p.start:g} s in the log")
     return float(per_orbit.min())
@@ -285,12 +304,11 @@ def targets_per_orbit(result: SimResult, p: TargetsParams) -> float:
     """Smallest, over the complete orbits after ``start``, number of distinct targets each imaged
     continuously for at least ``min_window`` in a window that starts in the orbit (as in
     ``continuous_window``: a window counts wholly for the orbit it starts in)."""
-    ts = result.timeseries
-    t = ts["t_s"].to_numpy(float)
-    ok = _imaging(ts, p)
-    names = ts["target"].to_numpy()
-    per_target = {n: metrics.longest_window_per_orbit(t, ok & (names == n), result.orbit_period_s, p.start)
-                  for n in set(names) - {""}}
+    log = result.log
+    t = log.values("t_s")
+    ok = _imaging(log, p)
+    per_target = {n: metrics.longest_window_per_orbit(t, ok & log.isin("target", (n,)), result.orbit_period_s, p.start)
+                  for n in log.labels_present("target") - {""}}
     n_orbits = len(metrics.orbit_slices(t, result.orbit_period_s, p.start))
     if n_orbits == 0:
         raise MetricUndefined(f"no complete orbit after {p.start:g} s in the log")
@@ -306,7 +324,7 @@ class DetumbleParams(CheckParams):
 
 
 def _settled(result: SimResult, p: DetumbleParams) -> dict[str, np.ndarray]:
-    return {f"|H| <= {p.momentum_max * 1e3:g} mNms": result.timeseries["h_body_Nms"].to_numpy(float) <= p.momentum_max}
+    return {f"|H| <= {p.momentum_max * 1e3:g} mNms": result.log.values("h_body_Nms") <= p.momentum_max}
 
 
 @check("detumble_time", DetumbleParams, kind="time", compare="<=",
@@ -314,8 +332,7 @@ def _settled(result: SimResult, p: DetumbleParams) -> dict[str, np.ndarray]:
 def detumble_time(result: SimResult, p: DetumbleParams) -> float:
     """Time from the start after which the total body angular momentum stays at or below
     ``momentum_max`` to the end of the run; inf if the run ends above it."""
-    ts = result.timeseries
-    return metrics.first_time_settled(ts["t_s"].to_numpy(float), ts["h_body_Nms"].to_numpy(float), p.momentum_max)
+    return metrics.first_time_settled(result.log.values("t_s"), result.log.values("h_body_Nms"), p.momentum_max)
 
 
 class PeakParams(CheckParams):
@@ -325,16 +342,25 @@ class PeakParams(CheckParams):
 
 def _peak(result: SimResult, column: str, modes: tuple[str, ...]) -> float:
     """The largest per-mode running maximum of ``column`` over ``modes`` (SI; every tick)."""
-    seen = [m for m in modes if m in result.peaks.index]
-    if not seen:
+    peak = _peaks(result, modes, column)
+    if not peak.size:
         raise MetricUndefined(f"no tick in modes {'/'.join(modes)}")
-    return float(result.peaks.loc[seen, column].max() * column_si_scale(column))
+    return float(_skipna(np.max, peak) * column_si_scale(column))
+
+
+def _skipna(reduce, x: np.ndarray) -> float:
+    """``reduce`` over the values of ``x`` that are not NaN (NaN if there are none), as pandas' ``max``/``min``."""
+    x = x[~np.isnan(x)]
+    return reduce(x) if x.size else np.nan
 
 
 def _peak_series(prefix: str, suffix: str, label: str):
-    def series(ts: pd.DataFrame, _p: CheckParams) -> tuple[np.ndarray, str]:
-        cols = [c for c in ts.columns if c.startswith(prefix) and c.endswith(suffix)]
-        return np.max(np.abs(ts[cols].to_numpy(float)), axis=1), label
+    def series(log: TimeSeries, _p: CheckParams) -> tuple[np.ndarray, str]:
+        cols = [c for c in log.columns if c.startswith(prefix) and c.endswith(suffix)]
+        x = np.empty((len(log), len(cols)))
+        for j, c in enumerate(cols):
+            x[:, j] = log.values(c)
+        return np.max(np.abs(x), axis=1), label
 
     return series
 
@@ -375,7 +401,7 @@ class SunAngleParams(CheckParams):
 
 
 def _sunlit(result: SimResult, p: SunAngleParams) -> dict[str, np.ndarray]:
-    return {"sunlit": result.timeseries["illumination"].to_numpy(float) > 0.0} if p.sunlit_only else {}
+    return {"sunlit": result.log.values("illumination") > 0.0} if p.sunlit_only else {}
 
 
 @check("star_tracker_sun_angle", SunAngleParams, kind="angle", compare=">=",
@@ -384,7 +410,7 @@ def star_tracker_sun_angle(result: SimResult, p: SunAngleParams) -> float:
     """Smallest angle between the star-tracker boresight and the Sun at any tick in ``modes``
     (sunlit ticks only by default)."""
     column = "st_sun_angle_sunlit_deg" if p.sunlit_only else "st_sun_angle_deg"
-    seen = [m for m in p.modes if m in result.peaks.index]
-    if not seen:
+    peak = _peaks(result, p.modes, column)
+    if not peak.size:
         raise MetricUndefined(f"no tick in modes {'/'.join(p.modes)}")
-    return float(result.peaks.loc[seen, column].min() * column_si_scale(column))
+    return float(_skipna(np.min, peak) * column_si_scale(column))

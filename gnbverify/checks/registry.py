@@ -3,7 +3,8 @@
 A check kind is one function from a :class:`~gnbverify.simulation.result.SimResult` and its
 validated parameters to a per-case metric in SI units, plus one registration line that says
 what the metric is (its unit kind), how it is compared with the requirement's threshold and
-which time series shows it::
+which time series shows it (a function of the case's log, ``result.log``: a
+:class:`~gnbverify.simulation.result.TimeSeries`, read as numpy columns)::
 
     @check("pointing_error", PointingParams, kind="angle", compare="<", series=pointing_series)
     def pointing_error(result: SimResult, p: PointingParams) -> float: ...
@@ -34,11 +35,15 @@ import operator
 from collections.abc import Callable
 from dataclasses import dataclass
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-import pandas as pd
 from pydantic import BaseModel, ConfigDict
 
 from ..config.units import SI_UNITS
+
+if TYPE_CHECKING:
+    from ..simulation.result import TimeSeries
 
 COMPARE = {"<": operator.lt, "<=": operator.le, ">=": operator.ge, ">": operator.gt}
 """Comparison of a case's metric with the threshold; a case passes when it holds."""
@@ -56,8 +61,9 @@ class MetricUndefined(Exception):
     """The metric cannot be computed from this case (e.g. no complete orbit): the case is an ERROR."""
 
 
-Series = Callable[[pd.DataFrame, BaseModel], tuple[np.ndarray, str]]
-"""A function giving the time series that shows a check's metric: (values in display units, label)."""
+Series = Callable[["TimeSeries", BaseModel], tuple[np.ndarray, str]]
+"""A function of the case's log (``result.log``) giving the time series that shows a check's
+metric: (values in display units, label)."""
 
 Companions = Callable[..., dict[str, float]]
 """A function giving a case's companion values (label -> SI value) for the report."""
@@ -114,14 +120,12 @@ class CheckKind:
 
     def view(self, result, params: CheckParams) -> SeriesView:
         """The series of this check on a case, with the modes and windows its plot shades."""
-        ts = result.timeseries
-        values, label = self.series(ts, params)
+        values, label = self.series(result.log, params)
         if getattr(params, "during", "modes") != "modes":
             modes = None
         else:
             modes = getattr(params, "mode_set", None) or getattr(params, "modes", None)
-        mode = ts["mode"].to_numpy()
-        shaded = {} if modes is None else {m: mode == m for m in modes}
+        shaded = {} if modes is None else {m: result.log.isin("mode", (m,)) for m in modes}
         windows = {str(k): np.asarray(v, bool) for k, v in self.windows(result, params).items()}
         return SeriesView(np.asarray(values, float), label, shaded, windows)
 

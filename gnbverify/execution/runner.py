@@ -146,9 +146,8 @@ def run_case(spec: CaseSpec, scenario: Scenario, calls: Sequence[CheckCall], kee
         out.error = _describe(exc)
         out.wall_time_s = time.perf_counter() - t0
         return out
-    ts = result.timeseries
-    stride = max(1, len(ts) // SERIES_POINTS)
-    t_full = ts["t_s"].to_numpy(float)
+    stride = max(1, len(result.log) // SERIES_POINTS)
+    t_full = result.log.values("t_s")
     t = t_full[::stride]
     for call in calls:
         kind = CHECKS[call.check]

@@ -38,7 +38,7 @@ from ..estimation.sources import Source
 from ..sensors.star_tracker import TrackerStatus
 from .flight_software import FswParams, Onboard, flight_software_tick_nb, scheduled_target_nb
 from .modes import Mode
-from .result import SI_PER_UNIT
+from .result import SI_PER_UNIT, Labels
 from .sensing import SENSOR_OUTPUTS, TRUTH_AT_TICK, SensorModels, SensorNoise, Truth, sense_nb, truth_at_tick_nb
 
 XYZ = ("x", "y", "z")
@@ -385,17 +385,18 @@ def column_names(field: LogField, n_wheels: int) -> list[str]:
     return [f"{field.name}_{c}{unit}" for c in comps]
 
 
-def timeseries_columns(rows: np.ndarray, n_wheels: int, target_names: list[str]) -> dict[str, object]:
-    """The log records as time-series columns (name -> values), mechanically from :data:`LOG_FIELDS`."""
-    out: dict[str, object] = {}
+def timeseries_columns(rows: np.ndarray, n_wheels: int, target_names: list[str]) -> dict[str, np.ndarray | Labels]:
+    """The log records as time-series columns (name -> values), mechanically from :data:`LOG_FIELDS`:
+    a label field as its integer codes and their names (:class:`~gnbverify.simulation.result.Labels`;
+    target ``-1``, before the first slot, is ``""``)."""
+    out: dict[str, np.ndarray | Labels] = {}
     for f in LOG_FIELDS:
         values = np.asarray(rows[f.name], dtype=float)
         names = column_names(f, n_wheels)
         if f.labels == "targets":
-            out[names[0]] = [target_names[k] if k >= 0 else "" for k in values.astype(np.int64).tolist()]
+            out[names[0]] = Labels(values.astype(np.int64), {-1: "", **dict(enumerate(target_names))})
         elif f.labels is not None:
-            name_of = {int(m): m.name for m in f.labels}
-            out[names[0]] = [name_of[c] for c in values.astype(np.int64).tolist()]
+            out[names[0]] = Labels(values.astype(np.int64), {int(m): m.name for m in f.labels})
         elif f.boolean:
             out[names[0]] = values > 0.5
         else:

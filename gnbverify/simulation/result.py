@@ -4,11 +4,17 @@ Column names carry their unit as a suffix (``_s``, ``_deg``, ``_arcsec``, ``_deg
 ``_Nm``, ``_Am2``; no suffix: dimensionless, boolean or a label). Angles are in degrees or
 arcseconds because this table is an edge of the tool (CSV, plots, reports);
 :func:`column_si_scale` converts any column back to SI.
+
+The checks read the time series as numpy columns (:class:`TimeSeries`, ``SimResult.log``); the
+pandas table (``SimResult.timeseries``) is built from them the first time something asks for it
+(writing the case out, plotting it), so a case that is only checked never builds it.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable, Hashable, Iterable, Mapping
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 import pandas as pd
@@ -34,11 +40,125 @@ def column_si_scale(name: str) -> float:
     return 1.0
 
 
+class Labels(NamedTuple):
+    """A label column of the log as integer codes: ``names[code]`` is the label (mode, target,
+    tracker status or estimate source name); the table shows it as a categorical column with
+    ``categories`` when they are given, else as text."""
+
+    codes: np.ndarray
+    names: Mapping[int, str]
+    categories: tuple[str, ...] | None = None
+
+
+class TimeSeries:
+    """The log of one case, column by column: the columns of ``SimResult.timeseries``, in its order.
+
+    Made from the log's arrays (``columns``: name -> a numeric or boolean array, or the
+    :class:`Labels` of a label column) or from a table (:meth:`of_frame`: a case read back from
+    its files, a hand-made series). The readers give what the table would give:
+    ``values(name, dtype)`` is ``frame[name].to_numpy(dtype)`` and ``isin(name, labels)`` is
+    ``frame[name].isin(labels).to_numpy()``; on the log's arrays a label test compares integer
+    codes, no text. The arrays handed out are read-only (several checks share them), and
+    :meth:`shared` keeps a value derived from the log (a mask several checks ask for) once.
+    """
+
+    def __init__(self, columns: Mapping[str, np.ndarray | Labels]):
+        self._columns: dict[str, np.ndarray | Labels] | None = {}
+        for name, col in columns.items():
+            col = Labels(_read_only(col.codes), col.names, col.categories) if isinstance(col, Labels) else _read_only(col)
+            self._columns[name] = col
+        self._frame: pd.DataFrame | None = None
+        self._shared: dict[Hashable, object] = {}
+
+    @classmethod
+    def of_frame(cls, frame: pd.DataFrame) -> TimeSeries:
+        """The time series of a table (every reader reads the table)."""
+        ts = cls({})
+        ts._columns, ts._frame = None, frame
+        return ts
+
+    @property
+    def columns(self) -> list[str]:
+        """Column names, in the table's order."""
+        return list(self._frame.columns) if self._columns is None else list(self._columns)
+
+    def __len__(self) -> int:
+        if self._columns is None:
+            return len(self._frame)
+        return len(next(iter(self._columns.values()), ()))
+
+    def values(self, name: str, dtype: type = float) -> np.ndarray:
+        """Column ``name`` as an array of ``dtype`` (a numeric or boolean column)."""
+        if self._columns is None:
+            return self._frame[name].to_numpy(dtype)
+        col = self._columns[name]
+        if isinstance(col, Labels):
+            raise TypeError(f"column {name!r} holds labels: test them with isin()")
+        return np.asarray(col, dtype)
+
+    def isin(self, name: str, labels: Iterable[str]) -> np.ndarray:
+        """Rows whose label in column ``name`` is one of ``labels`` (read-only; kept per column and labels)."""
+        labels = tuple(labels)
+
+        def mask() -> np.ndarray:
+            if self._columns is None:
+                return self._frame[name].isin(labels).to_numpy()
+            col = self._columns[name]
+            return np.isin(col.codes, [code for code, label in col.names.items() if label in labels])
+
+        return self.shared(("isin", name, labels), mask)
+
+    def labels_present(self, name: str) -> set[str]:
+        """The distinct labels column ``name`` holds."""
+        if self._columns is None:
+            return set(self._frame[name].to_numpy())
+        col = self._columns[name]
+        return {col.names[int(code)] for code in np.unique(col.codes)}
+
+    def shared(self, key: Hashable, compute: Callable[[], np.ndarray]) -> np.ndarray:
+        """``compute()``, evaluated once for this time series and ``key`` (which must name
+        everything the value depends on besides the log), read-only."""
+        if key not in self._shared:
+            self._shared[key] = _read_only(np.asarray(compute()))
+        return self._shared[key]
+
+    @property
+    def frame(self) -> pd.DataFrame:
+        """The table (built on first use from the columns: labels as text, ``mode`` categorical)."""
+        if self._frame is None:
+            d: dict[str, object] = {}
+            for name, col in self._columns.items():
+                if isinstance(col, Labels):
+                    text = [col.names[c] for c in col.codes.tolist()]
+                    d[name] = text if col.categories is None else pd.Categorical(text, categories=col.categories)
+                else:
+                    d[name] = col
+            self._frame = pd.DataFrame(d)
+        return self._frame
+
+    def __getstate__(self) -> dict:
+        # the table and the shared masks are rebuilt from the columns where they exist
+        state = dict(self.__dict__, _shared={})
+        if self._columns is not None:
+            state["_frame"] = None
+        return state
+
+
+def _read_only(a: np.ndarray) -> np.ndarray:
+    a = np.asarray(a)
+    if a.flags.writeable:
+        a = a.view()
+        a.flags.writeable = False
+    return a
+
+
 @dataclass(frozen=True)
 class SimResult:
     """One case of one scenario.
 
-    ``timeseries`` (one row per log step) has the columns declared by
+    ``log`` is the time series (:class:`TimeSeries`, what the checks read; a table given here is
+    wrapped by :meth:`TimeSeries.of_frame`), ``timeseries`` the same as a table, built on first
+    use. One row per log step, the columns declared by
     :data:`gnbverify.simulation.closed_loop.LOG_FIELDS`:
 
     * ``t_s``; ``mode`` (a :class:`~gnbverify.simulation.modes.Mode` name); ``target`` (name, "" in detumbling);
@@ -75,7 +195,7 @@ class SimResult:
     scenario_id: str
     case: int
     seed: int
-    timeseries: pd.DataFrame
+    log: TimeSeries
     events: pd.DataFrame
     orbit_period_s: float
     peaks: pd.DataFrame = field(default_factory=pd.DataFrame)
@@ -84,3 +204,12 @@ class SimResult:
     parameters_drawn: dict[str, object] = field(default_factory=dict)
     parameters_built: dict[str, object] = field(default_factory=dict)
     wall_time_s: float = 0.0
+
+    def __post_init__(self):
+        if isinstance(self.log, pd.DataFrame):
+            object.__setattr__(self, "log", TimeSeries.of_frame(self.log))
+
+    @property
+    def timeseries(self) -> pd.DataFrame:
+        """The time series as a table (unit-suffixed columns; ``mode`` categorical)."""
+        return self.log.frame

@@ -12,7 +12,7 @@ from . import closed_loop as cl
 from .build import MAX_EVENTS, CaseModel, build_case, built_parameters
 from .flight_software import COMMANDS, initial_state, new_work
 from .modes import MODES, REASON_TEXT, Mode, Reason
-from .result import SI_PER_UNIT, SimResult
+from .result import SI_PER_UNIT, SimResult, TimeSeries
 
 _CHUNK_TICKS = 3600
 
@@ -36,11 +36,12 @@ def run_case(case: CaseModel, progress: bool = False) -> tuple[np.ndarray, np.nd
     return log.rows[: counts["rows"]], log.events[: min(counts["events"], MAX_EVENTS)], int(counts["events"]), log.peaks
 
 
-def timeseries_frame(case: CaseModel, rows: np.ndarray) -> pd.DataFrame:
-    """The log as a DataFrame with unit-suffixed columns (:data:`~gnbverify.simulation.closed_loop.LOG_FIELDS`)."""
+def timeseries_log(case: CaseModel, rows: np.ndarray) -> TimeSeries:
+    """The log as time-series columns with unit-suffixed names
+    (:data:`~gnbverify.simulation.closed_loop.LOG_FIELDS`); its table shows ``mode`` as a categorical."""
     d = cl.timeseries_columns(rows, int(case.truth.params["n_wheels"]), list(case.slot_names))
-    d["mode"] = pd.Categorical(d["mode"], categories=MODES)
-    return pd.DataFrame(d)
+    d["mode"] = d["mode"]._replace(categories=MODES)
+    return TimeSeries(d)
 
 
 PEAK_COLUMNS = {
@@ -106,7 +107,7 @@ def simulate(scenario, case: int = 0, seed: int | None = None, *, progress: bool
         scenario_id=scenario.id,
         case=case,
         seed=seed,
-        timeseries=timeseries_frame(model, rows),
+        log=timeseries_log(model, rows),
         events=events_frame(events),
         peaks=peaks_frame(peaks),
         schedule=schedule_frame(model),
