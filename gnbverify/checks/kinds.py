@@ -130,11 +130,9 @@ def _mask(result: SimResult, p: _Statistic) -> np.ndarray:
 def _peaks(result: SimResult, modes: tuple[str, ...], column: str) -> np.ndarray:
     """The per-mode running extremes of ``column`` (:attr:`SimResult.peaks`) of those of ``modes``
     the case spent a tick in (``peaks.loc[seen, column]``)."""
-    index = result.peaks.index
-    seen = [m for m in modes if m in index]
-    if not seen:
-        return np.empty(0)
-    return result.peaks[column].to_numpy(float)[index.get_indexer(seen)]
+    index = list(result.peaks.index)
+    rows = [index.index(m) for m in modes if m in index]
+    return result.peaks[column].to_numpy(float)[rows] if rows else np.empty(0)
 
 
 def _temporal(result: SimResult, column: str, p: _Statistic) -> float:

@@ -62,7 +62,7 @@ class CaseOutcome:
     series: dict[str, tuple[np.ndarray, np.ndarray, str, dict]] = field(default_factory=dict)
     """Per requirement: (t [s], values in the series' unit, label, shading), thinned to
     SERIES_POINTS; shading ``{"modes": {name: [[t0, t1], ...]}, "windows": {...}}`` gives the
-    time intervals the plot shades (:func:`shading`)."""
+    time intervals the plot shades (:class:`Shading`)."""
     tries: int = 1
     """Attempts it took (more than one when a worker died or timed out on an earlier try)."""
     result: object = None
@@ -109,21 +109,31 @@ def parameter_mismatches(expected: Mapping[str, object], built: Mapping[str, obj
     return out
 
 
-def intervals(t: np.ndarray, mask: np.ndarray) -> list[list[float]]:
-    """The time intervals ``[t0, t1]`` of the runs of True samples, each widened by half a log
-    step on either side (the span its samples stand for), clipped to the log."""
-    t = np.asarray(t, float)
-    if t.size == 0:
-        return []
-    half = 0.5 * float(np.median(np.diff(t))) if t.size > 1 else 0.0
-    return [[max(float(t[i0]) - half, float(t[0])), min(float(t[i1]) + half, float(t[-1]))]
-            for i0, i1 in runs(np.asarray(mask, bool))]
+class Shading:
+    """The intervals the plots of one case's checks shade (:class:`~gnbverify.checks.SeriesView`), at
+    full resolution: each run of True samples ``[t0, t1]``, widened by half a log step on either
+    side (the span its samples stand for) and clipped to the log. The runs of each distinct mask
+    are found once per case: the checks of a case shade the same modes and windows."""
 
+    def __init__(self, t: np.ndarray):
+        self.t = np.asarray(t, float)
+        self.half = 0.5 * float(np.median(np.diff(self.t))) if self.t.size > 1 else 0.0
+        self._spans: dict[bytes, list[list[float]]] = {}
 
-def shading(t: np.ndarray, modes: Mapping[str, np.ndarray], windows: Mapping[str, np.ndarray]) -> dict:
-    """The intervals a check's plot shades (:class:`~gnbverify.checks.SeriesView`), at full resolution."""
-    return {"modes": {k: intervals(t, m) for k, m in modes.items()},
-            "windows": {k: intervals(t, m) for k, m in windows.items()}}
+    def intervals(self, mask: np.ndarray) -> list[list[float]]:
+        """The intervals of the runs of True samples of ``mask`` (a new list each call)."""
+        mask = np.asarray(mask, bool)
+        key = mask.tobytes()
+        if key not in self._spans:
+            t, half = self.t, self.half
+            self._spans[key] = [[max(float(t[i0]) - half, float(t[0])), min(float(t[i1]) + half, float(t[-1]))]
+                                for i0, i1 in runs(mask)]
+        return [list(span) for span in self._spans[key]]
+
+    def of(self, modes: Mapping[str, np.ndarray], windows: Mapping[str, np.ndarray]) -> dict:
+        """``{"modes": {name: intervals}, "windows": {name: intervals}}`` of a check's view."""
+        return {"modes": {k: self.intervals(m) for k, m in modes.items()},
+                "windows": {k: self.intervals(m) for k, m in windows.items()}}
 
 
 def run_case(spec: CaseSpec, scenario: Scenario, calls: Sequence[CheckCall], keep: bool = False) -> CaseOutcome:
@@ -149,6 +159,7 @@ def run_case(spec: CaseSpec, scenario: Scenario, calls: Sequence[CheckCall], kee
     stride = max(1, len(result.log) // SERIES_POINTS)
     t_full = result.log.values("t_s")
     t = t_full[::stride]
+    shading = Shading(t_full)
     for call in calls:
         kind = CHECKS[call.check]
         try:
@@ -165,7 +176,7 @@ def run_case(spec: CaseSpec, scenario: Scenario, calls: Sequence[CheckCall], kee
         try:
             view = kind.view(result, call.params)
             out.series[call.requirement_id] = (t, view.values[::stride], view.label,
-                                               shading(t_full, view.modes, view.windows))
+                                               shading.of(view.modes, view.windows))
         except Exception as exc:
             out.errors.setdefault(call.requirement_id, f"series: {_describe(exc)}")
     if keep:

@@ -104,7 +104,10 @@ class TimeSeries:
             if self._columns is None:
                 return self._frame[name].isin(labels).to_numpy()
             col = self._columns[name]
-            return np.isin(col.codes, [code for code, label in col.names.items() if label in labels])
+            out = np.zeros(col.codes.shape, bool)
+            for code in (code for code, label in col.names.items() if label in labels):
+                out |= col.codes == code
+            return out
 
         return self.shared(("isin", name, labels), mask)
 
