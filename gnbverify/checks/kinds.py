@@ -19,8 +19,8 @@ scenario's log step).
 
 The checks read the log as numpy columns (``result.log``, a
 :class:`~gnbverify.simulation.result.TimeSeries`); a mask several checks of a case ask for (the
-modes, the scheduled time after an allowance, the imaging condition) is computed once per case
-(:meth:`~gnbverify.simulation.result.TimeSeries.shared`).
+modes, the scheduled time after an allowance) is computed once per case
+(:meth:`~gnbverify.simulation.result.TimeSeries.isin`, :meth:`SimResult.shared`).
 """
 
 from __future__ import annotations
@@ -110,9 +110,8 @@ def scheduled_mask(t: np.ndarray, schedule: pd.DataFrame, acquisition: float) ->
 
 def _scheduled(result: SimResult, acquisition: float) -> np.ndarray:
     """:func:`scheduled_mask` of the case's log and schedule (computed once per case and allowance)."""
-    starts = tuple(np.asarray(result.schedule["start_s"], float).tolist())
-    return result.log.shared(("scheduled", starts, acquisition),
-                             lambda: scheduled_mask(result.log.values("t_s"), result.schedule, acquisition))
+    return result.shared(("scheduled", acquisition),
+                         lambda: scheduled_mask(result.log.values("t_s"), result.schedule, acquisition))
 
 
 def _mask(result: SimResult, p: _Statistic) -> np.ndarray:
@@ -257,18 +256,15 @@ class WindowParams(CheckParams):
 
 def _imaging(log: TimeSeries, p: WindowParams) -> np.ndarray:
     """Samples where the camera images: the target observable, the boresight error under the
-    bound, and the attitude known from the star tracker (computed once per case, bound and target)."""
-    target = getattr(p, "target", None)
-
-    def imaging() -> np.ndarray:
-        ok = (
-            log.values("target_visible", bool)
-            & (np.radians(log.values("pointing_error_deg")) < p.pointing_bound)
-            & log.isin("ad_source", ("QUEST",))
-        )
-        return ok if target is None else ok & log.isin("target", (target,))
-
-    return log.shared(("imaging", p.pointing_bound, target), imaging)
+    bound, and the attitude known from the star tracker."""
+    ok = (
+        log.values("target_visible", bool)
+        & (np.radians(log.values("pointing_error_deg")) < p.pointing_bound)
+        & log.isin("ad_source", ("QUEST",))
+    )
+    if getattr(p, "target", None) is not None:
+        ok = ok & log.isin("target", (p.target,))
+    return ok
 
 
 def _imaging_series(log: TimeSeries, p: WindowParams) -> tuple[np.ndarray, str]:

@@ -24,7 +24,9 @@ interval misses no tick.
 from __future__ import annotations
 
 import enum
+from collections.abc import Callable
 from dataclasses import dataclass
+from functools import cache, partial
 from typing import NamedTuple
 
 import numpy as np
@@ -38,7 +40,7 @@ from ..estimation.sources import Source
 from ..sensors.star_tracker import TrackerStatus
 from .flight_software import FswParams, Onboard, flight_software_tick_nb, scheduled_target_nb
 from .modes import Mode
-from .result import SI_PER_UNIT, Labels
+from .result import SI_PER_UNIT, Column, Labels
 from .sensing import SENSOR_OUTPUTS, TRUTH_AT_TICK, SensorModels, SensorNoise, Truth, sense_nb, truth_at_tick_nb
 
 XYZ = ("x", "y", "z")
@@ -385,23 +387,39 @@ def column_names(field: LogField, n_wheels: int) -> list[str]:
     return [f"{field.name}_{c}{unit}" for c in comps]
 
 
-def timeseries_columns(rows: np.ndarray, n_wheels: int, target_names: list[str]) -> dict[str, np.ndarray | Labels]:
-    """The log records as time-series columns (name -> values), mechanically from :data:`LOG_FIELDS`:
-    a label field as its integer codes and their names (:class:`~gnbverify.simulation.result.Labels`;
-    target ``-1``, before the first slot, is ``""``)."""
-    out: dict[str, np.ndarray | Labels] = {}
+def timeseries_columns(rows: np.ndarray, n_wheels: int, target_names: list[str]) -> dict[str, Callable[[], Column]]:
+    """The log records as time-series columns, mechanically from :data:`LOG_FIELDS`: name -> a
+    function giving the column (:class:`~gnbverify.simulation.result.TimeSeries` calls it when
+    the column is first read). A label field gives its integer codes and their names
+    (:class:`~gnbverify.simulation.result.Labels`; target ``-1``, before the first slot, is ``""``),
+    a boolean field a bool array, the others their values in the column's unit."""
+    out: dict[str, Callable[[], Column]] = {}
     for f in LOG_FIELDS:
-        values = np.asarray(rows[f.name], dtype=float)
         names = column_names(f, n_wheels)
         if f.labels == "targets":
-            out[names[0]] = Labels(values.astype(np.int64), {-1: "", **dict(enumerate(target_names))})
+            out[names[0]] = partial(_label_column, rows, f.name, {-1: "", **dict(enumerate(target_names))})
         elif f.labels is not None:
-            out[names[0]] = Labels(values.astype(np.int64), {int(m): m.name for m in f.labels})
+            out[names[0]] = partial(_label_column, rows, f.name, {int(m): m.name for m in f.labels})
         elif f.boolean:
-            out[names[0]] = values > 0.5
+            out[names[0]] = partial(_boolean_column, rows, f.name)
         else:
-            scale = 1.0 / SI_PER_UNIT[f.unit] if f.unit else 1.0
-            cols = values.reshape(len(rows), -1) * scale
-            for j, name in enumerate(names):
-                out[name] = cols[:, j]
+            block = cache(partial(_unit_block, rows, f.name, 1.0 / SI_PER_UNIT[f.unit] if f.unit else 1.0))
+            out.update({name: partial(_component, block, j) for j, name in enumerate(names)})
     return out
+
+
+def _label_column(rows: np.ndarray, name: str, names: dict[int, str]) -> Labels:
+    return Labels(np.asarray(rows[name], dtype=float).astype(np.int64), names)
+
+
+def _boolean_column(rows: np.ndarray, name: str) -> np.ndarray:
+    return np.asarray(rows[name], dtype=float) > 0.5
+
+
+def _unit_block(rows: np.ndarray, name: str, scale: float) -> np.ndarray:
+    """A field's components as the columns of one array, in the column unit (SI times ``scale``)."""
+    return np.asarray(rows[name], dtype=float).reshape(len(rows), -1) * scale
+
+
+def _component(block: Callable[[], np.ndarray], j: int) -> np.ndarray:
+    return block()[:, j]

@@ -50,25 +50,27 @@ class Labels(NamedTuple):
     categories: tuple[str, ...] | None = None
 
 
+Column = np.ndarray | Labels
+"""One time-series column: a numeric or boolean array, or the codes of a label column."""
+
+
 class TimeSeries:
     """The log of one case, column by column: the columns of ``SimResult.timeseries``, in its order.
 
-    Made from the log's arrays (``columns``: name -> a numeric or boolean array, or the
-    :class:`Labels` of a label column) or from a table (:meth:`of_frame`: a case read back from
-    its files, a hand-made series). The readers give what the table would give:
-    ``values(name, dtype)`` is ``frame[name].to_numpy(dtype)`` and ``isin(name, labels)`` is
+    Made from the log's arrays (``columns``: name -> a :data:`Column`, or a function giving it,
+    called the first time the column is read: a case's checks read a third of its columns) or
+    from a table (:meth:`of_frame`: a case read back from its files, a hand-made series). The
+    readers give what the table would give: ``values(name, dtype)`` is
+    ``frame[name].to_numpy(dtype)`` and ``isin(name, labels)`` is
     ``frame[name].isin(labels).to_numpy()``; on the log's arrays a label test compares integer
-    codes, no text. The arrays handed out are read-only (several checks share them), and
-    :meth:`shared` keeps a value derived from the log (a mask several checks ask for) once.
+    codes, no text, and is kept per column and labels (the checks of a case ask for the same
+    modes). The arrays handed out are read-only: several checks share them.
     """
 
-    def __init__(self, columns: Mapping[str, np.ndarray | Labels]):
-        self._columns: dict[str, np.ndarray | Labels] | None = {}
-        for name, col in columns.items():
-            col = Labels(_read_only(col.codes), col.names, col.categories) if isinstance(col, Labels) else _read_only(col)
-            self._columns[name] = col
+    def __init__(self, columns: Mapping[str, Column | Callable[[], Column]]):
+        self._columns: dict[str, Column | Callable[[], Column]] | None = dict(columns)
         self._frame: pd.DataFrame | None = None
-        self._shared: dict[Hashable, object] = {}
+        self._masks: dict[tuple, np.ndarray] = {}
 
     @classmethod
     def of_frame(cls, frame: pd.DataFrame) -> TimeSeries:
@@ -76,6 +78,14 @@ class TimeSeries:
         ts = cls({})
         ts._columns, ts._frame = None, frame
         return ts
+
+    def _column(self, name: str) -> Column:
+        col = self._columns[name]
+        if callable(col):
+            col = col()
+            col = Labels(_read_only(col.codes), col.names, col.categories) if isinstance(col, Labels) else _read_only(col)
+            self._columns[name] = col
+        return col
 
     @property
     def columns(self) -> list[str]:
@@ -85,52 +95,49 @@ class TimeSeries:
     def __len__(self) -> int:
         if self._columns is None:
             return len(self._frame)
-        return len(next(iter(self._columns.values()), ()))
+        if not self._columns:
+            return 0
+        col = self._column(next(iter(self._columns)))
+        return len(col.codes if isinstance(col, Labels) else col)
 
     def values(self, name: str, dtype: type = float) -> np.ndarray:
         """Column ``name`` as an array of ``dtype`` (a numeric or boolean column)."""
         if self._columns is None:
             return self._frame[name].to_numpy(dtype)
-        col = self._columns[name]
+        col = self._column(name)
         if isinstance(col, Labels):
             raise TypeError(f"column {name!r} holds labels: test them with isin()")
         return np.asarray(col, dtype)
 
     def isin(self, name: str, labels: Iterable[str]) -> np.ndarray:
-        """Rows whose label in column ``name`` is one of ``labels`` (read-only; kept per column and labels)."""
-        labels = tuple(labels)
-
-        def mask() -> np.ndarray:
+        """Rows whose label in column ``name`` is one of ``labels`` (read-only)."""
+        key = (name, tuple(labels))
+        if key not in self._masks:
             if self._columns is None:
-                return self._frame[name].isin(labels).to_numpy()
-            col = self._columns[name]
-            out = np.zeros(col.codes.shape, bool)
-            for code in (code for code, label in col.names.items() if label in labels):
-                out |= col.codes == code
-            return out
-
-        return self.shared(("isin", name, labels), mask)
+                mask = self._frame[name].isin(key[1]).to_numpy()
+            else:
+                col = self._column(name)
+                mask = np.zeros(col.codes.shape, bool)
+                for code in (code for code, label in col.names.items() if label in key[1]):
+                    mask |= col.codes == code
+            self._masks[key] = _read_only(mask)
+        return self._masks[key]
 
     def labels_present(self, name: str) -> set[str]:
         """The distinct labels column ``name`` holds."""
         if self._columns is None:
             return set(self._frame[name].to_numpy())
-        col = self._columns[name]
+        col = self._column(name)
         return {col.names[int(code)] for code in np.unique(col.codes)}
-
-    def shared(self, key: Hashable, compute: Callable[[], np.ndarray]) -> np.ndarray:
-        """``compute()``, evaluated once for this time series and ``key`` (which must name
-        everything the value depends on besides the log), read-only."""
-        if key not in self._shared:
-            self._shared[key] = _read_only(np.asarray(compute()))
-        return self._shared[key]
 
     @property
     def frame(self) -> pd.DataFrame:
-        """The table (built on first use from the columns: labels as text, ``mode`` categorical)."""
+        """The table (built on first use from the columns: labels as text, categorical where
+        the :class:`Labels` name categories)."""
         if self._frame is None:
             d: dict[str, object] = {}
-            for name, col in self._columns.items():
+            for name in self._columns:
+                col = self._column(name)
                 if isinstance(col, Labels):
                     text = [col.names[c] for c in col.codes.tolist()]
                     d[name] = text if col.categories is None else pd.Categorical(text, categories=col.categories)
@@ -140,11 +147,11 @@ class TimeSeries:
         return self._frame
 
     def __getstate__(self) -> dict:
-        # the table and the shared masks are rebuilt from the columns where they exist
-        state = dict(self.__dict__, _shared={})
-        if self._columns is not None:
-            state["_frame"] = None
-        return state
+        # pickled as its columns, every one computed (the table and the masks are rebuilt from them)
+        if self._columns is None:
+            return dict(self.__dict__, _masks={})
+        return dict(self.__dict__, _columns={name: self._column(name) for name in self._columns}, _frame=None,
+                    _masks={})
 
 
 def _read_only(a: np.ndarray) -> np.ndarray:
@@ -207,10 +214,22 @@ class SimResult:
     parameters_drawn: dict[str, object] = field(default_factory=dict)
     parameters_built: dict[str, object] = field(default_factory=dict)
     wall_time_s: float = 0.0
+    _shared: dict[Hashable, np.ndarray] = field(default_factory=dict, init=False, repr=False, compare=False)
 
     def __post_init__(self):
         if isinstance(self.log, pd.DataFrame):
             object.__setattr__(self, "log", TimeSeries.of_frame(self.log))
+
+    def shared(self, key: Hashable, compute: Callable[[], np.ndarray]) -> np.ndarray:
+        """``compute()``, evaluated once for this case and ``key`` (which must name every
+        parameter the value depends on besides the case), read-only: a mask several checks of
+        the case ask for (the scheduled time after an allowance, the imaging condition)."""
+        if key not in self._shared:
+            self._shared[key] = _read_only(np.asarray(compute()))
+        return self._shared[key]
+
+    def __getstate__(self) -> dict:
+        return dict(self.__dict__, _shared={})
 
     @property
     def timeseries(self) -> pd.DataFrame:

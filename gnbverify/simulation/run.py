@@ -40,7 +40,8 @@ def timeseries_log(case: CaseModel, rows: np.ndarray) -> TimeSeries:
     """The log as time-series columns with unit-suffixed names
     (:data:`~gnbverify.simulation.closed_loop.LOG_FIELDS`); its table shows ``mode`` as a categorical."""
     d = cl.timeseries_columns(rows, int(case.truth.params["n_wheels"]), list(case.slot_names))
-    d["mode"] = d["mode"]._replace(categories=MODES)
+    mode = d["mode"]
+    d["mode"] = lambda: mode()._replace(categories=MODES)
     return TimeSeries(d)
 
 
