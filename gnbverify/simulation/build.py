@@ -10,6 +10,7 @@ can check that every dispersed value reached the model.
 from __future__ import annotations
 
 from dataclasses import dataclass, fields, replace
+from functools import lru_cache
 
 import numpy as np
 from scipy.optimize import brentq
@@ -513,14 +514,21 @@ def built_parameters(case: CaseModel) -> dict[str, object]:
 
 
 def _filter_read_back(case: CaseModel) -> dict[str, float]:
-    """Cut-off [Hz] (and F2 damping) of the discrete rate filter actually built, from its
-    frequency response: F1's gain is 1/sqrt(2) at the cut-off; F2 (prewarped at its natural
-    frequency) has a phase of -90 deg there and a gain of 1/(2 damping)."""
+    """Cut-off [Hz] (and F2 damping) of the discrete rate filter actually built (:func:`filter_read_back`)."""
     kind = case.scenario.flight_software.rate_filter
     if kind == "none":
         return {}
-    b, a = case.fsw.filter_b, case.fsw.filter_a
-    dt = case.fsw.dt
+    return dict(filter_read_back(kind, tuple(case.fsw.filter_b.tolist()), tuple(case.fsw.filter_a.tolist()),
+                                 float(case.fsw.dt)))
+
+
+@lru_cache(maxsize=64)
+def filter_read_back(kind: str, b: tuple[float, ...], a: tuple[float, ...], dt: float) -> tuple[tuple[str, float], ...]:
+    """Cut-off [Hz] (and F2 damping) of the discrete filter ``b / a`` at step ``dt``, from its
+    frequency response: F1's gain is 1/sqrt(2) at the cut-off; F2 (prewarped at its natural
+    frequency) has a phase of -90 deg there and a gain of 1/(2 damping). Kept per filter: the
+    cases of a sweep mostly share theirs."""
+    b, a = np.array(b, float), np.array(a, float)
 
     def response(f_hz: float) -> complex:
         return complex(freqz(b, a, worN=[2.0 * np.pi * f_hz * dt])[1][0])
@@ -528,7 +536,7 @@ def _filter_read_back(case: CaseModel) -> dict[str, float]:
     nyquist = 0.5 / dt
     if kind == "first_order":
         f_c = brentq(lambda f: abs(response(f)) - np.sqrt(0.5), 1e-9 * nyquist, 0.999999 * nyquist)
-        return {"flight_software.rate_filter_cutoff_hz": f_c}
+        return (("flight_software.rate_filter_cutoff_hz", f_c),)
     f_n = brentq(lambda f: response(f).real, 1e-9 * nyquist, 0.999999 * nyquist)
-    return {"flight_software.rate_filter_cutoff_hz": f_n,
-            "flight_software.rate_filter_damping": 0.5 / abs(response(f_n))}
+    return (("flight_software.rate_filter_cutoff_hz", f_n),
+            ("flight_software.rate_filter_damping", 0.5 / abs(response(f_n))))
