@@ -129,7 +129,7 @@ def _mask(result: SimResult, p: _Statistic) -> np.ndarray:
 def _peaks(result: SimResult, modes: tuple[str, ...], column: str) -> np.ndarray:
     """The per-mode running extremes of ``column`` (:attr:`SimResult.peaks`) of those of ``modes``
     the case spent a tick in (``peaks.loc[seen, column]``)."""
-    index = list(result.peaks.index)
+    index = result.shared(("peaks' modes",), lambda: tuple(result.peaks.index))
     rows = [index.index(m) for m in modes if m in index]
     return result.peaks[column].to_numpy(float)[rows] if rows else np.empty(0)
 
@@ -152,12 +152,13 @@ def _temporal(result: SimResult, column: str, p: _Statistic) -> float:
         return float("inf")
     name = column.replace("_deg", "_peak_deg").replace("_arcsec", "_peak_arcsec") if p.statistic == "max" else column
     x = result.log.values(name) * column_si_scale(name)
-    if np.isnan(x[mask]).any():
+    counted = x[mask]
+    if np.isnan(counted).any():
         raise MetricUndefined(f"{name} is NaN in the {p.reading}")
     if p.statistic == "max":
-        return float(np.max(x[mask]))
+        return float(np.max(counted))
     if p.statistic == "percentile":
-        return float(np.percentile(x[mask], p.percentile))
+        return float(np.percentile(counted, p.percentile))
     return metrics.windowed_rms(result.log.values("t_s"), x, mask, p.window)
 
 

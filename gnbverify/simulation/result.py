@@ -14,10 +14,13 @@ from __future__ import annotations
 
 from collections.abc import Callable, Hashable, Iterable, Mapping
 from dataclasses import dataclass, field
-from typing import NamedTuple
+from functools import cached_property
+from typing import NamedTuple, TypeVar
 
 import numpy as np
 import pandas as pd
+
+from .modes import REASON_TEXT, Mode, Reason
 
 SI_PER_UNIT = {
     "arcsec": np.pi / (180.0 * 3600.0),
@@ -49,6 +52,8 @@ class Labels(NamedTuple):
     names: Mapping[int, str]
     categories: tuple[str, ...] | None = None
 
+
+T = TypeVar("T")
 
 Column = np.ndarray | Labels
 """One time-series column: a numeric or boolean array, or the codes of a label column."""
@@ -162,6 +167,18 @@ def _read_only(a: np.ndarray) -> np.ndarray:
     return a
 
 
+def events_frame(events: np.ndarray) -> pd.DataFrame:
+    """Mode transitions (:data:`~gnbverify.simulation.closed_loop.EVENT` records) with their reasons."""
+    return pd.DataFrame(
+        {
+            "t_s": events["t"],
+            "from_mode": [Mode(int(m)).name for m in events["from_mode"]],
+            "to_mode": [Mode(int(m)).name for m in events["to_mode"]],
+            "reason": [REASON_TEXT[Reason(int(r))] for r in events["reason"]],
+        }
+    )
+
+
 @dataclass(frozen=True)
 class SimResult:
     """One case of one scenario.
@@ -189,7 +206,9 @@ class SimResult:
       QUEST / PROPAGATED / NONE), ``target_visible`` (bool), ``st_sun_angle_deg`` (star-tracker
       boresight to Sun), ``camera_sun_angle_deg``.
 
-    ``events`` has columns ``t_s``, ``from_mode``, ``to_mode``, ``reason``. ``peaks`` (index: the
+    ``events`` (the table of ``transitions``: given as
+    :data:`~gnbverify.simulation.closed_loop.EVENT` records, it is built on first use) has
+    columns ``t_s``, ``from_mode``, ``to_mode``, ``reason``. ``peaks`` (index: the
     modes the case spent at least one tick in) holds the running extremes over *every* tick of each
     mode (:data:`gnbverify.simulation.closed_loop.PEAKS`): ``ticks``, ``wheel_momentum_Nms``,
     ``wheel_torque_demand_Nm``, ``dipole_demand_Am2``, ``dipole_Am2``, ``pointing_error_deg``,
@@ -206,7 +225,7 @@ class SimResult:
     case: int
     seed: int
     log: TimeSeries
-    events: pd.DataFrame
+    transitions: pd.DataFrame | np.ndarray
     orbit_period_s: float
     peaks: pd.DataFrame = field(default_factory=pd.DataFrame)
     schedule: pd.DataFrame = field(default_factory=lambda: pd.DataFrame(
@@ -214,22 +233,33 @@ class SimResult:
     parameters_drawn: dict[str, object] = field(default_factory=dict)
     parameters_built: dict[str, object] = field(default_factory=dict)
     wall_time_s: float = 0.0
-    _shared: dict[Hashable, np.ndarray] = field(default_factory=dict, init=False, repr=False, compare=False)
+    _shared: dict[Hashable, object] = field(default_factory=dict, init=False, repr=False, compare=False)
 
     def __post_init__(self):
         if isinstance(self.log, pd.DataFrame):
             object.__setattr__(self, "log", TimeSeries.of_frame(self.log))
 
-    def shared(self, key: Hashable, compute: Callable[[], np.ndarray]) -> np.ndarray:
+    def shared(self, key: Hashable, compute: Callable[[], T]) -> T:
         """``compute()``, evaluated once for this case and ``key`` (which must name every
-        parameter the value depends on besides the case), read-only: a mask several checks of
-        the case ask for (the scheduled time after an allowance, the imaging condition)."""
+        parameter the value depends on besides the case): what several checks of the case ask
+        for (the scheduled time after an allowance). An array is kept read-only; give other
+        values immutable (a tuple)."""
         if key not in self._shared:
-            self._shared[key] = _read_only(np.asarray(compute()))
+            value = compute()
+            self._shared[key] = _read_only(value) if isinstance(value, np.ndarray) else value
         return self._shared[key]
 
+    @cached_property
+    def events(self) -> pd.DataFrame:
+        """The mode transitions as a table (``t_s``, ``from_mode``, ``to_mode``, ``reason``)."""
+        if isinstance(self.transitions, pd.DataFrame):
+            return self.transitions
+        return events_frame(self.transitions)
+
     def __getstate__(self) -> dict:
-        return dict(self.__dict__, _shared={})
+        state = dict(self.__dict__, _shared={})
+        state.pop("events", None)  # rebuilt from the transitions
+        return state
 
     @property
     def timeseries(self) -> pd.DataFrame:

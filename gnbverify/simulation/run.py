@@ -11,7 +11,7 @@ from tqdm import tqdm
 from . import closed_loop as cl
 from .build import MAX_EVENTS, CaseModel, build_case, built_parameters
 from .flight_software import COMMANDS, initial_state, new_work
-from .modes import MODES, REASON_TEXT, Mode, Reason
+from .modes import MODES, Mode
 from .result import SI_PER_UNIT, SimResult, TimeSeries
 
 _CHUNK_TICKS = 3600
@@ -79,18 +79,6 @@ def schedule_frame(case: CaseModel) -> pd.DataFrame:
                          "imaging_start_s": window[0], "imaging_end_s": window[1]})
 
 
-def events_frame(events: np.ndarray) -> pd.DataFrame:
-    """Mode transitions with their reasons."""
-    return pd.DataFrame(
-        {
-            "t_s": events["t"],
-            "from_mode": [Mode(int(m)).name for m in events["from_mode"]],
-            "to_mode": [Mode(int(m)).name for m in events["to_mode"]],
-            "reason": [REASON_TEXT[Reason(int(r))] for r in events["reason"]],
-        }
-    )
-
-
 def simulate(scenario, case: int = 0, seed: int | None = None, *, progress: bool = False) -> SimResult:
     """Simulate one case of ``scenario`` (a :class:`~gnbverify.config.scenario.Scenario`).
 
@@ -109,7 +97,7 @@ def simulate(scenario, case: int = 0, seed: int | None = None, *, progress: bool
         case=case,
         seed=seed,
         log=timeseries_log(model, rows),
-        events=events_frame(events),
+        transitions=events,
         peaks=peaks_frame(peaks),
         schedule=schedule_frame(model),
         orbit_period_s=model.orbit_period,
