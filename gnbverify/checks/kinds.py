@@ -34,7 +34,7 @@ from pydantic import Field, model_validator
 from ..config.units import Angle, AngularMomentum, Duration
 from ..estimation.sources import SOURCES
 from ..simulation.modes import MODES
-from ..simulation.result import SimResult, TimeSeries, column_si_scale
+from ..simulation.result import SimResult, TimeSeries, column_si_scale, read_only
 from . import metrics
 from .registry import CheckParams, MetricUndefined, check
 
@@ -128,10 +128,11 @@ def _mask(result: SimResult, p: _Statistic) -> np.ndarray:
 
 def _peaks(result: SimResult, modes: tuple[str, ...], column: str) -> np.ndarray:
     """The per-mode running extremes of ``column`` (:attr:`SimResult.peaks`) of those of ``modes``
-    the case spent a tick in (``peaks.loc[seen, column]``)."""
-    index = result.shared(("peaks' modes",), lambda: tuple(result.peaks.index))
+    the case spent a tick in (``peaks.loc[seen, column]``; the table read once per case)."""
+    index, columns, values = result.shared(("peaks",), lambda: (
+        tuple(result.peaks.index), tuple(result.peaks.columns), read_only(result.peaks.to_numpy(float))))
     rows = [index.index(m) for m in modes if m in index]
-    return result.peaks[column].to_numpy(float)[rows] if rows else np.empty(0)
+    return values[rows, columns.index(column)] if rows else np.empty(0)
 
 
 def _temporal(result: SimResult, column: str, p: _Statistic) -> float:

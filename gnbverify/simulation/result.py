@@ -88,7 +88,7 @@ class TimeSeries:
         col = self._columns[name]
         if callable(col):
             col = col()
-            col = Labels(_read_only(col.codes), col.names, col.categories) if isinstance(col, Labels) else _read_only(col)
+            col = Labels(read_only(col.codes), col.names, col.categories) if isinstance(col, Labels) else read_only(col)
             self._columns[name] = col
         return col
 
@@ -125,7 +125,7 @@ class TimeSeries:
                 mask = np.zeros(col.codes.shape, bool)
                 for code in (code for code, label in col.names.items() if label in key[1]):
                     mask |= col.codes == code
-            self._masks[key] = _read_only(mask)
+            self._masks[key] = read_only(mask)
         return self._masks[key]
 
     def labels_present(self, name: str) -> set[str]:
@@ -159,7 +159,8 @@ class TimeSeries:
                     _masks={})
 
 
-def _read_only(a: np.ndarray) -> np.ndarray:
+def read_only(a: np.ndarray) -> np.ndarray:
+    """``a`` as an array that cannot be written to (a read-only view when it could be)."""
     a = np.asarray(a)
     if a.flags.writeable:
         a = a.view()
@@ -246,7 +247,7 @@ class SimResult:
         values immutable (a tuple)."""
         if key not in self._shared:
             value = compute()
-            self._shared[key] = _read_only(value) if isinstance(value, np.ndarray) else value
+            self._shared[key] = read_only(value) if isinstance(value, np.ndarray) else value
         return self._shared[key]
 
     @cached_property
