@@ -215,6 +215,9 @@ def test_shared_masks_are_read_only_and_kept_per_case():
         fast.log.values("t_s")[0] = 1.0
     with pytest.raises(TypeError):
         fast.log.values("mode")
+    given = TimeSeries({"t_s": np.arange(3.0)})  # a column given as an array, not a function
+    with pytest.raises(ValueError):
+        given.values("t_s")[0] = 1.0
     kind, params = CALLS[2]
     kind.evaluate(fast, params)
     assert ("scheduled", 10.0) in fast._shared

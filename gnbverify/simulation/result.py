@@ -73,7 +73,8 @@ class TimeSeries:
     """
 
     def __init__(self, columns: Mapping[str, Column | Callable[[], Column]]):
-        self._columns: dict[str, Column | Callable[[], Column]] | None = dict(columns)
+        self._columns: dict[str, Column | Callable[[], Column]] | None = {
+            name: col if callable(col) else _frozen(col) for name, col in columns.items()}
         self._frame: pd.DataFrame | None = None
         self._masks: dict[tuple, np.ndarray] = {}
 
@@ -87,9 +88,7 @@ class TimeSeries:
     def _column(self, name: str) -> Column:
         col = self._columns[name]
         if callable(col):
-            col = col()
-            col = Labels(read_only(col.codes), col.names, col.categories) if isinstance(col, Labels) else read_only(col)
-            self._columns[name] = col
+            col = self._columns[name] = _frozen(col())
         return col
 
     @property
@@ -157,6 +156,10 @@ class TimeSeries:
             return dict(self.__dict__, _masks={})
         return dict(self.__dict__, _columns={name: self._column(name) for name in self._columns}, _frame=None,
                     _masks={})
+
+
+def _frozen(col: Column) -> Column:
+    return Labels(read_only(col.codes), col.names, col.categories) if isinstance(col, Labels) else read_only(col)
 
 
 def read_only(a: np.ndarray) -> np.ndarray:
