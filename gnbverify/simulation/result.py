@@ -80,7 +80,8 @@ class TimeSeries:
 
     @classmethod
     def of_frame(cls, frame: pd.DataFrame) -> TimeSeries:
-        """The time series of a table (every reader reads the table)."""
+        """The time series of a table (every reader reads the table, which must not change
+        afterwards: the label masks are kept)."""
         ts = cls({})
         ts._columns, ts._frame = None, frame
         return ts
