@@ -248,7 +248,8 @@ class SimResult:
         """``compute()``, evaluated once for this case and ``key`` (which must name every
         parameter the value depends on besides the case): what several checks of the case ask
         for (the scheduled time after an allowance). An array is kept read-only; give other
-        values immutable (a tuple)."""
+        values immutable (a tuple). A case does not change once made (``dataclasses.replace``
+        makes a new one, which shares nothing)."""
         if key not in self._shared:
             value = compute()
             self._shared[key] = read_only(value) if isinstance(value, np.ndarray) else value
