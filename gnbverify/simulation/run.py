@@ -11,8 +11,8 @@ from tqdm import tqdm
 from . import closed_loop as cl
 from .build import MAX_EVENTS, CaseModel, build_case, built_parameters
 from .flight_software import COMMANDS, initial_state, new_work
-from .modes import MODES, REASON_TEXT, Mode, Reason
-from .result import SI_PER_UNIT, SimResult
+from .modes import MODES, Mode
+from .result import SI_PER_UNIT, SimResult, TimeSeries
 
 _CHUNK_TICKS = 3600
 
@@ -36,11 +36,13 @@ def run_case(case: CaseModel, progress: bool = False) -> tuple[np.ndarray, np.nd
     return log.rows[: counts["rows"]], log.events[: min(counts["events"], MAX_EVENTS)], int(counts["events"]), log.peaks
 
 
-def timeseries_frame(case: CaseModel, rows: np.ndarray) -> pd.DataFrame:
-    """The log as a DataFrame with unit-suffixed columns (:data:`~gnbverify.simulation.closed_loop.LOG_FIELDS`)."""
+def timeseries_log(case: CaseModel, rows: np.ndarray) -> TimeSeries:
+    """The log as time-series columns with unit-suffixed names
+    (:data:`~gnbverify.simulation.closed_loop.LOG_FIELDS`); its table shows ``mode`` as a categorical."""
     d = cl.timeseries_columns(rows, int(case.truth.params["n_wheels"]), list(case.slot_names))
-    d["mode"] = pd.Categorical(d["mode"], categories=MODES)
-    return pd.DataFrame(d)
+    mode = d["mode"]
+    d["mode"] = lambda: mode()._replace(categories=MODES)
+    return TimeSeries(d)
 
 
 PEAK_COLUMNS = {
@@ -77,18 +79,6 @@ def schedule_frame(case: CaseModel) -> pd.DataFrame:
                          "imaging_start_s": window[0], "imaging_end_s": window[1]})
 
 
-def events_frame(events: np.ndarray) -> pd.DataFrame:
-    """Mode transitions with their reasons."""
-    return pd.DataFrame(
-        {
-            "t_s": events["t"],
-            "from_mode": [Mode(int(m)).name for m in events["from_mode"]],
-            "to_mode": [Mode(int(m)).name for m in events["to_mode"]],
-            "reason": [REASON_TEXT[Reason(int(r))] for r in events["reason"]],
-        }
-    )
-
-
 def simulate(scenario, case: int = 0, seed: int | None = None, *, progress: bool = False) -> SimResult:
     """Simulate one case of ``scenario`` (a :class:`~gnbverify.config.scenario.Scenario`).
 
@@ -106,8 +96,8 @@ def simulate(scenario, case: int = 0, seed: int | None = None, *, progress: bool
         scenario_id=scenario.id,
         case=case,
         seed=seed,
-        timeseries=timeseries_frame(model, rows),
-        events=events_frame(events),
+        log=timeseries_log(model, rows),
+        transitions=events,
         peaks=peaks_frame(peaks),
         schedule=schedule_frame(model),
         orbit_period_s=model.orbit_period,
