@@ -104,6 +104,17 @@ def _epoch(outcome, source):
     return case_scenario(source, outcome.spec).epoch
 
 
+def _drawn_columns(source) -> list[tuple[object, object, str, float, float | None]]:
+    """(dispersion, its path's field spec, display unit, its SI size, period or None) of each
+    dispersion of a scenario source: the same for all its cases."""
+    out = []
+    for d, raw in _dispersions(source):
+        spec = resolve_path(d.path)
+        unit, scale = ("day", 86400.0) if spec.kind == EPOCH_KIND else display_unit(raw, spec.kind)
+        out.append((d, spec, unit, scale, 2 * math.pi / scale if _full_turn(d) else None))
+    return out
+
+
 def case_parameters(outcomes: Sequence, sources: Mapping) -> list[Parameter]:
     """Every drawn component and derived quantity over ``outcomes`` (:class:`~gnbverify.execution.runner.CaseOutcome`),
     in the order the scenarios list their dispersions; ``sources`` maps scenario ids to their
@@ -112,24 +123,27 @@ def case_parameters(outcomes: Sequence, sources: Mapping) -> list[Parameter]:
     columns: dict[tuple[str, str], dict] = {}
 
     def put(source: str, name: str, unit: str, k: int, value: float, period: float | None = None) -> None:
-        col = columns.setdefault((source, name), {"unit": unit, "values": np.full(n, np.nan), "period": period})
+        col = columns.get((source, name))
+        if col is None:
+            col = columns[(source, name)] = {"unit": unit, "values": np.full(n, np.nan), "period": period}
         col["values"][k] = value
 
+    drawn_columns: dict[str, list] = {}
+    nodes: dict[object, tuple] = {}  # epoch -> the cases' rows, their nodes, the Sun (the LTAN below)
     for k, o in enumerate(outcomes):
         src = sources.get(o.spec.scenario_id)
         if src is None:
             continue
-        for d, raw in _dispersions(src):
+        if o.spec.scenario_id not in drawn_columns:
+            drawn_columns[o.spec.scenario_id] = _drawn_columns(src)
+        for d, spec, unit, scale, period in drawn_columns[o.spec.scenario_id]:
             if d.path not in o.spec.drawn:
                 continue
-            spec = resolve_path(d.path)
             if spec.kind == EPOCH_KIND:  # a drawn date: days from the scenario's own epoch
                 offset = float(o.spec.drawn[d.path]) - epoch_seconds(src.scenario.epoch)
-                put("drawn", f"{d.path} - scenario epoch", "day", k, offset / 86400.0)
+                put("drawn", f"{d.path} - scenario epoch", unit, k, offset / scale)
                 continue
-            unit, scale = display_unit(raw, spec.kind)
             value = np.asarray(o.spec.drawn[d.path], float) / scale
-            period = 2 * math.pi / scale if _full_turn(d) else None
             if value.ndim == 0:
                 put("drawn", d.path, unit, k, float(value), period)
                 continue
@@ -138,12 +152,21 @@ def case_parameters(outcomes: Sequence, sources: Mapping) -> list[Parameter]:
                     put("drawn", f"{d.path}.{'.'.join(map(str, idx))}", unit, k, float(value[idx]))
             if value.size == 3 and d.distribution != "uniform_rotation":
                 put("derived", f"|{d.path}|", unit, k, float(np.linalg.norm(value)))
-        _put_orbit_geometry(o, src, k, put)
+        circular = any(d.path == "orbit.raan" and period is not None for d, *_, period in drawn_columns[o.spec.scenario_id])
+        _put_orbit_geometry(o, src, k, put, nodes, circular)
+    if nodes:
+        from ..orbit.geometry import ltan_hours
+
+        ltan = columns[("derived", "ltan")]["values"]
+        for epoch, (rows, raan, _) in nodes.items():  # one mean Sun per epoch; elementwise the same arithmetic
+            ltan[rows] = ltan_hours(np.array(raan), epoch)
     return [Parameter(name, c["unit"], c["values"], source, c["period"]) for (source, name), c in columns.items()]
 
 
-def _put_orbit_geometry(outcome, source, k: int, put) -> None:
-    """LTAN and beta angle at the epoch, when the case's sweep varies the orbit or the epoch."""
+def _put_orbit_geometry(outcome, source, k: int, put, nodes: dict, circular: bool) -> None:
+    """LTAN and beta angle at the epoch, when the case's sweep varies the orbit or the epoch (the
+    LTAN's value is left to the caller: ``nodes[epoch]`` collects the case's row and node);
+    ``circular``: the node is drawn over a whole turn."""
     spec = outcome.spec
     varied = [p for p in (*spec.drawn, *spec.grid_values) if p.startswith("orbit.") or p == "epoch"]
     if not varied:
@@ -153,13 +176,18 @@ def _put_orbit_geometry(outcome, source, k: int, put) -> None:
     inc = built.get("orbit.inclination")
     if raan is None or inc is None:
         return
-    from ..environment.ephemeris import sun_position_eci
-    from ..orbit.geometry import beta_angle, ltan_hours
+    from ..orbit.geometry import beta_angle
 
     epoch = _epoch(outcome, source)
-    circular = any(_full_turn(d) and d.path == "orbit.raan" for d, _ in _dispersions(source))
-    put("derived", "ltan", "h", k, float(ltan_hours(float(raan), epoch)), 24.0 if circular else None)
-    put("derived", "beta", "deg", k, math.degrees(float(beta_angle(float(inc), float(raan), sun_position_eci(epoch)))))
+    if epoch not in nodes:
+        from ..environment.ephemeris import sun_position_eci
+
+        nodes[epoch] = ([], [], sun_position_eci(epoch))
+    rows, raans, sun = nodes[epoch]
+    rows.append(k)
+    raans.append(float(raan))
+    put("derived", "ltan", "h", k, np.nan, 24.0 if circular else None)
+    put("derived", "beta", "deg", k, math.degrees(float(beta_angle(float(inc), float(raan), sun))))
 
 
 def group_parameter(outcomes: Sequence, labels: Mapping[str, str]) -> Parameter:
