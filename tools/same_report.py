@@ -11,7 +11,8 @@ are in the files). Compared:
 * ``traceability.csv``, ``cases.csv``, ``cases.jsonl``, ``junit.xml``, ``lifetime.csv``,
   ``sensitivity.csv``, ``results.json``, ``run.json``: byte for byte, after masking what each
   session writes of its own: its start time (``started_utc``), its wall time (``wall_time_s``, the
-  JUnit suite's ``time``) and the life's propagation time (``propagation_s``);
+  JUnit suite's ``time``), the life's propagation time (``propagation_s``) and the code's commit
+  (``git_commit``, the one thing meant to differ);
 * ``traceability.html``: byte for byte with the same masks and every embedded PNG replaced by a
   placeholder; then the PNGs one by one, decoded: the same size and the same pixels (the number of
   differing pixels is printed; 0 means the image is identical as shown).
@@ -35,6 +36,7 @@ FILES = ("traceability.csv", "cases.csv", "cases.jsonl", "junit.xml", "lifetime.
 MASKS = (
     (re.compile(rb'"started_utc": "[^"]*"'), b'"started_utc": "-"'),
     (re.compile(rb'"wall_time_s": [-0-9.e+]+'), b'"wall_time_s": -'),
+    (re.compile(rb'"git_commit": (null|"[^"]*")'), b'"git_commit": -'),
     (re.compile(rb'"propagation_s": [-0-9.e+]+'), b'"propagation_s": -'),
     (re.compile(rb'(<testsuite [^>]*) time="[^"]*"'), rb'\1 time="-"'),
     (re.compile(rb"<th>wall_time_s</th><td><code>[^<]*</code>"), b"<th>wall_time_s</th><td><code>-</code>"),

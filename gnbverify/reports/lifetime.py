@@ -10,10 +10,9 @@ import jinja2
 import numpy as np
 import pandas as pd
 from markupsafe import Markup
-from matplotlib.figure import Figure
 
 from ..checks.lifetime import MONTH
-from .plots import png
+from .plots import FigureJob, draw, png
 from .text import number_text as _num
 
 VERDICT_COLOURS = {"PASS": "tab:green", "INCONCLUSIVE": "tab:olive", "FAIL": "tab:red", "ERROR": "tab:purple"}
@@ -49,11 +48,21 @@ case; negative: it fails).</p>
 """
 
 
-def plot(result) -> str:
+def plot(result) -> FigureJob:
     """PNG: each epoch's margin against mission time, coloured by its verdict, and its beta angle
-    and longest eclipse below."""
-    months = np.array([r.epoch.t_s / MONTH for r in result.rows])
-    margins = np.array([np.nan if r.margin is None else r.margin for r in result.rows], float)
+    and longest eclipse below (drawn by :func:`~.plots.draw`)."""
+    return FigureJob(_draw_plot, {
+        "months": np.array([r.epoch.t_s / MONTH for r in result.rows]),
+        "margins": np.array([np.nan if r.margin is None else r.margin for r in result.rows], float),
+        "verdicts": [r.verdict for r in result.rows], "passed": [r.passed for r in result.rows],
+        "beta": np.array([r.epoch.beta_deg for r in result.rows]),
+        "ecl": np.array([r.epoch.eclipse_min for r in result.rows]), "rid": result.verdict.requirement_id})
+
+
+def _draw_plot(months: np.ndarray, margins: np.ndarray, verdicts: list[str], passed: list[bool], beta: np.ndarray,
+               ecl: np.ndarray, rid: str) -> str:
+    from matplotlib.figure import Figure
+
     finite = margins[np.isfinite(margins)]
     edge = 2.0 * max(1.0, float(np.max(np.abs(finite))) if finite.size else 1.0)
     shown = np.clip(margins, -edge, edge)  # an infinite margin (a zero threshold) at the edge
@@ -61,16 +70,14 @@ def plot(result) -> str:
     ax, geo = fig.subplots(2, 1, sharex=True, height_ratios=(3, 2))
     ax.axhline(0.0, color="k", lw=0.8)
     ax.plot(months, shown, color="0.6", lw=0.8, zorder=1)
-    for r, x, y in zip(result.rows, months, shown):
-        ax.scatter([x], [y], color=VERDICT_COLOURS.get(r.verdict, "k"), marker="o" if r.passed else "x", s=36, zorder=3)
+    for verdict, ok, x, y in zip(verdicts, passed, months, shown):
+        ax.scatter([x], [y], color=VERDICT_COLOURS.get(verdict, "k"), marker="o" if ok else "x", s=36, zorder=3)
     for verdict, colour in VERDICT_COLOURS.items():
         ax.scatter([], [], color=colour, label=verdict)
     ax.legend(fontsize=7, ncol=4, loc="best")
     ax.set_yscale("symlog", linthresh=0.1)  # margins from a few per cent to thousands of thresholds
     ax.set_ylabel("worst margin / threshold\n(symmetric log)", fontsize=8)
-    ax.set_title(f"{result.verdict.requirement_id}: verdict and margin per epoch", fontsize=9)
-    beta = np.array([r.epoch.beta_deg for r in result.rows])
-    ecl = np.array([r.epoch.eclipse_min for r in result.rows])
+    ax.set_title(f"{rid}: verdict and margin per epoch", fontsize=9)
     geo.plot(months, beta, "o-", color="tab:orange", ms=3, label="beta [deg]")
     geo.set_ylabel("beta [deg]", fontsize=8, color="tab:orange")
     twin = geo.twinx()
@@ -96,8 +103,9 @@ def _epoch_rows(result) -> list[dict]:
     return out
 
 
-def section(results: dict, plan) -> Markup:
-    """The HTML section (empty without a lifetime requirement)."""
+def section(results: dict, plan, plots: dict[str, str] | None = None) -> Markup:
+    """The HTML section (empty without a lifetime requirement); ``plots``: each requirement's
+    :func:`plot` drawn already (else drawn here)."""
     if not results:
         return Markup("")
     by_id = {r.id: r for r in plan.requirements}
@@ -111,7 +119,7 @@ def section(results: dict, plan) -> Markup:
             "propagation": _num(d.propagation_s, 3), "cases": req.params.cases(plan.profile), "children": list(d.children),
             "altitude": {"activity": a.activity, "perigee_min_km": _num(a.perigee_min_km, 4), "t_min_days": _num(a.t_min_days, 4),
                          "minimum_km": _num(a.minimum_km), "margin_km": _num(a.margin_km, 3), "holds": a.holds},
-            "plot": plot(res), "epochs": _epoch_rows(res)})
+            "plot": plots[rid] if plots and rid in plots else draw(plot(res)), "epochs": _epoch_rows(res)})
     env = jinja2.Environment(autoescape=True, undefined=jinja2.StrictUndefined)
     return Markup(env.from_string(SECTION_HTML).render(results=items))
 

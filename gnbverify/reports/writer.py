@@ -27,6 +27,7 @@ from .files import OutputError, temp_name
 from .groups import group_label, group_rows, grids_of
 from .parameters import Parameter, case_parameters, group_parameter
 from .plots import case_strip, driver_scatter, worst_series
+from .render import Png, Renderer
 from .template import TRACEABILITY_HTML
 from .text import doc_html, number_text as _num
 
@@ -225,13 +226,15 @@ def requirement_tree(data) -> list[dict]:
     return [node(i) for i in roots]
 
 
-def _analysis(data) -> tuple[list[Parameter], dict[str, int], dict[str, list], dict[str, dict]]:
-    """The cases' parameters, each case's row in them, and per requirement its groups and driver analysis."""
+def _analysis(data, figures: Renderer) -> tuple[list[Parameter], dict[str, int], dict[str, list], dict[str, dict],
+                                               dict[str, Png]]:
+    """The cases' parameters, each case's row in them, and per requirement its groups, driver
+    analysis and driver scatter plot (handed to ``figures`` as each analysis is done)."""
     grids = grids_of(data.outcomes)
     parameters = case_parameters(data.outcomes, data.plan.sources)
     parameters.append(group_parameter(data.outcomes, {g: group_label(g, v) for g, v in grids.items()}))
     rows = {o.spec.case_id: k for k, o in enumerate(data.outcomes)}
-    groups, drivers = {}, {}
+    groups, drivers, scatter = {}, {}, {}
     for req in data.plan.requirements:
         cases = data.case_metrics.get(req.id, [])
         if not req.active or not cases:
@@ -240,7 +243,28 @@ def _analysis(data) -> tuple[list[Parameter], dict[str, int], dict[str, list], d
         analysis = requirement_drivers(req, cases, rows, parameters)
         if analysis is not None:
             drivers[req.id] = analysis
-    return parameters, rows, groups, drivers
+            scatter[req.id] = figures.submit(driver_scatter(req, analysis, parameters, cases, rows))
+    return parameters, rows, groups, drivers, scatter
+
+
+def _figures(data, figures: Renderer) -> dict[str, dict[str, Png]]:
+    """Each requirement's strip of case metrics and worst-case series, and each lifetime
+    requirement's epochs, handed to ``figures`` (key ``lifetime``: requirement id -> PNG)."""
+    out: dict[str, dict[str, Png]] = {"lifetime": {}}
+    by_id = {r.id: r for r in data.plan.requirements}
+    labels = {g: group_label(g, v) for g, v in grids_of(data.outcomes).items()}
+    for rec in data.table.to_dict("records"):
+        req = by_id[rec["id"]]
+        cases = data.case_metrics.get(req.id, [])
+        out[req.id] = {
+            "hist": figures.submit(case_strip(req, cases, labels) if req.active and cases else None),
+            "series": figures.submit(worst_series(req, data.worst_series.get(req.id), rec["worst_case"])
+                                     if req.active else None)}
+    if getattr(data, "lifetime", None):
+        from .lifetime import plot
+
+        out["lifetime"] = {rid: figures.submit(plot(res)) for rid, res in data.lifetime.items()}
+    return out
 
 
 FAILING_LISTED = 50
@@ -262,12 +286,11 @@ def _failing_cases(data, req, cases) -> list[dict]:
     return out
 
 
-def _html(data, cases_by_req, analysis) -> str:
-    parameters, case_rows, groups, drivers = analysis
+def _html(data, cases_by_req, analysis, figures: dict[str, dict[str, Png]]) -> str:
+    _parameters, _case_rows, groups, drivers, scatter = analysis
     rows = []
     by_id = {r.id: r for r in data.plan.requirements}
     tree_flags = {n["id"]: n["failing_below"] for n in _walk(requirement_tree(data))}
-    labels = {g: group_label(g, v) for g, v in grids_of(data.outcomes).items()}
     for rec in data.table.to_dict("records"):
         req = by_id[rec["id"]]
         cases = cases_by_req.get(req.id, [])
@@ -287,10 +310,8 @@ def _html(data, cases_by_req, analysis) -> str:
                      "groups": [{**g, "worst": _num(g["worst"]), "median": _num(g["median"]), "css": _css(g["verdict"])}
                                 for g in groups.get(req.id, [])],
                      "drivers": drivers.get(req.id),
-                     "drivers_png": driver_scatter(req, drivers[req.id], parameters, cases, case_rows)
-                     if req.id in drivers else None,
-                     "hist": case_strip(req, cases, labels) if req.active and cases else None,
-                     "series": worst_series(req, data.worst_series.get(req.id), rec["worst_case"]) if req.active else None})
+                     "drivers_png": scatter[req.id].get() if req.id in scatter else None,
+                     "hist": figures[req.id]["hist"].get(), "series": figures[req.id]["series"].get()})
     overall, css = _overall(data)
     totals = {"cases": len(data.outcomes), "errors": sum(o.error is not None for o in data.outcomes),
               "planned": data.provenance["cases_planned"], "overall": overall, "css": css,
@@ -300,7 +321,7 @@ def _html(data, cases_by_req, analysis) -> str:
         run_id=data.run_id, rows=rows, provenance=data.provenance, totals=totals, exit_code=data.exit_code,
         snapshot=_snapshot(data), tree=requirement_tree(data), case_table=_case_table(data, cases_by_req),
         left_out=data.plan.left_out, assumptions_section=_assumptions_section(data),
-        lifetime_section=_lifetime_section(data))
+        lifetime_section=_lifetime_section(data, {rid: f.get() for rid, f in figures["lifetime"].items()}))
 
 
 def _walk(nodes: list[dict]):
@@ -311,7 +332,7 @@ def _walk(nodes: list[dict]):
 
 def _results(data, analysis) -> dict:
     """``results.json``: everything in the report, machine-readable."""
-    parameters, _rows, groups, drivers = analysis
+    parameters, _rows, groups, drivers, _scatter = analysis
     return {
         "status": data.provenance["status"], "provenance": data.provenance, "exit_code": data.exit_code,
         "requirements": data.table.to_dict("records"),
@@ -338,19 +359,39 @@ def _assumptions_section(data) -> str:
     return section(data.sensitivity)
 
 
-def _lifetime_section(data) -> str:
-    """Each ``lifetime`` requirement's epochs (HTML id ``lifetime``), empty without one."""
+def _lifetime_section(data, plots: dict[str, str]) -> str:
+    """Each ``lifetime`` requirement's epochs (HTML id ``lifetime``), empty without one; ``plots``
+    their figures."""
     from .lifetime import section
 
-    return section(getattr(data, "lifetime", {}), data.plan)
+    return section(getattr(data, "lifetime", {}), data.plan, plots)
 
 
-def write_report(data) -> Path:
+def report_workers(data) -> int:
+    """Processes that draw the report's figures: the run's ``workers``, at most the CPUs this
+    process may run on."""
+    try:
+        cpus = len(os.sched_getaffinity(0))
+    except AttributeError:
+        cpus = os.cpu_count() or 1
+    return max(1, min(int(getattr(data.config, "workers", 1) or 1), cpus))
+
+
+def write_report(data, workers: int | None = None) -> Path:
     """Write the report files into the run folder (all or nothing) and point ``<out>/latest`` at
-    it; returns the folder. Raises :class:`~gnbverify.reports.files.OutputError` when the files
-    cannot be written (the run's finished cases are kept either way)."""
+    it; returns the folder. The figures are drawn by ``workers`` processes (default
+    :func:`report_workers`; :mod:`.render`) while this one writes the other files. Raises
+    :class:`~gnbverify.reports.files.OutputError` when the files cannot be written (the run's
+    finished cases are kept either way)."""
+    with Renderer(report_workers(data) if workers is None else workers) as renderer:
+        figures = _figures(data, renderer)
+        analysis = _analysis(data, renderer)
+        _write_files(data, analysis, figures)
+    return _point_latest(Path(data.folder))
+
+
+def _write_files(data, analysis, figures: dict[str, dict[str, Png]]) -> None:
     final = Path(data.folder)
-    analysis = _analysis(data)
     cases = _cases_frame(data, analysis[0])
     results = _results(data, analysis)
     writers = {
@@ -358,7 +399,7 @@ def write_report(data) -> Path:
         "cases.csv": lambda p: cases.to_csv(p, index=False),
         "results.json": lambda p: p.write_text(json.dumps(_jsonable(results), indent=1), encoding="utf-8"),
         "junit.xml": lambda p: _junit(data).write(p, encoding="utf-8", xml_declaration=True),
-        "traceability.html": lambda p: p.write_text(_html(data, data.case_metrics, analysis), encoding="utf-8"),
+        "traceability.html": lambda p: p.write_text(_html(data, data.case_metrics, analysis, figures), encoding="utf-8"),
     }
     if getattr(data, "lifetime", None):  # lifetime requirements: their epochs
         from . import lifetime
@@ -370,6 +411,7 @@ def write_report(data) -> Path:
 
         results["sensitivity"] = sensitivity.results(data.sensitivity)
         writers["sensitivity.csv"] = lambda p: sensitivity.frame(data.sensitivity).to_csv(p, index=False)
+    writers["traceability.html"] = writers.pop("traceability.html")  # last: its figures are drawn meanwhile
     written: list[tuple[Path, Path]] = []
     try:
         for name, write in writers.items():
@@ -385,6 +427,9 @@ def write_report(data) -> Path:
     finally:
         for tmp, _ in written:
             tmp.unlink(missing_ok=True)
+
+
+def _point_latest(final: Path) -> Path:
     link = final.parent / f".latest-{final.name}"
     try:
         link.unlink(missing_ok=True)
