@@ -302,7 +302,7 @@ def momentum_at(source: ScenarioSource) -> MomentumBudget:
 def altitude_at(sc: Scenario, years: float, activity: str, minimum: float) -> AltitudeBudget:
     from ..orbit.lifetime import scenario_lifetime
 
-    run = scenario_lifetime(sc, years=years, activity=activity)
+    run = scenario_lifetime(sc, years=years, activity=activity, eclipse=None)  # the perigee only
     tab = run.table
     perigee = tab["perigee_alt_km"].to_numpy()
     k = int(perigee.argmin())

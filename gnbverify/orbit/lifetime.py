@@ -151,10 +151,10 @@ def _check_perturbations(perturbations: Sequence[str]) -> tuple[str, ...]:
     return tuple(p for p in MEAN_PERTURBATIONS if p in perturbations)
 
 
-def _daily_table(mean: MeanElements, t: np.ndarray, epoch, eclipse: str) -> pd.DataFrame:
-    """The daily rows from mean elements at the times ``t`` [s]."""
+def _daily_table(mean: MeanElements, t: np.ndarray, epoch, eclipse: str | None) -> pd.DataFrame:
+    """The daily rows from mean elements at the times ``t`` [s] (no eclipses: ``eclipse`` None)."""
     sun = sun_position_eci(epoch, t)
-    longest = longest_eclipse(mean, epoch, t, SECONDS_PER_DAY, eclipse)
+    longest = np.full(t.shape, np.nan) if eclipse is None else longest_eclipse(mean, epoch, t, SECONDS_PER_DAY, eclipse)
     return pd.DataFrame({
         "t_days": t / SECONDS_PER_DAY,
         "perigee_alt_km": mean.perigee_altitude / 1e3,
@@ -211,7 +211,7 @@ def orbit_lifetime(
     spacecraft: Spacecraft | None = None,
     drag_area: float | None = None,
     density_scale: float = 1.0,
-    eclipse: str = "cylindrical",
+    eclipse: str | None = "cylindrical",
     step_days: float = 1.0,
 ) -> LifetimeRun:
     """Long-term evolution of the orbit from the osculating state ``(r0_eci, v0_eci)`` at UTC ``epoch``.
@@ -224,7 +224,9 @@ def orbit_lifetime(
     * ``method``: ``mean`` or ``numerical`` (module docstring).
     * ``spacecraft`` (default the GNB) gives ``C_d`` and the mass; ``drag_area`` [m^2] the
       mean projected area (default :func:`mean_projected_area`: 0.06 m^2 for the GNB).
-    * ``eclipse``: ``cylindrical`` (the paper's shadow) or ``conical`` (umbra + penumbra).
+    * ``eclipse``: ``cylindrical`` (the paper's shadow) or ``conical`` (umbra + penumbra); None
+      leaves the longest eclipse out (NaN), for a run that needs only the elements (an altitude
+      budget: the eclipse search is most of the mean method's cost).
 
     The mean method stops at re-entry (``reentry_days``; mean perigee at 150 km); the
     numerical method has no such stop and is meant for spans the orbit survives.
