@@ -5,8 +5,9 @@
 (``concurrent.futures``, forked as the case workers are, :mod:`gnbverify.execution.backends`;
 matplotlib is imported there, on the CPUs that are idle while the parent analyses the cases and
 writes ``results.json`` and the CSVs); with one worker or where the platform cannot fork, the
-parent draws each figure itself when its PNG is asked for. A worker that dies costs nothing but
-time: the parent draws that figure itself. The PNGs are the same either way (the same code draws
+parent draws each figure itself when its PNG is asked for. A PNG asked for before a worker has
+started it is drawn by the parent too (the job taken back from the queue: the parent would only
+wait), and a worker that dies costs nothing but time: the parent draws that figure itself. The PNGs are the same either way (the same code draws
 them from the same data).
 """
 
@@ -33,14 +34,17 @@ class Png:
         self._job, self._future, self._value = job, future, None
 
     def get(self) -> str | None:
-        """The PNG (None for no figure), waiting for its worker if it is still drawing."""
+        """The PNG (None for no figure), waiting for its worker if it is drawing it."""
         if self._job is None:
             return None
         if self._value is None:
-            try:
-                self._value = self._future.result() if self._future is not None else draw(self._job)
-            except BrokenProcessPool:  # the worker died (killed, out of memory): draw it here
+            if self._future is None or self._future.cancel():  # no worker, or none has started it yet
                 self._value = draw(self._job)
+            else:
+                try:
+                    self._value = self._future.result()
+                except BrokenProcessPool:  # the worker died (killed, out of memory): draw it here
+                    self._value = draw(self._job)
         return self._value
 
 

@@ -117,6 +117,15 @@ def case_anchor(case_id: str) -> str:
 
 
 def _jsonable(x):
+    t = type(x)  # the common exact types first (results.json has ~10^6 values); subclasses below
+    if t is str or t is int or t is bool or x is None:
+        return x
+    if t is float:
+        return x if math.isfinite(x) else ("inf" if x > 0 else "-inf" if x < 0 else None)
+    if t is dict:
+        return {str(k): _jsonable(v) for k, v in x.items()}
+    if t is list:
+        return [_jsonable(v) for v in x]
     if isinstance(x, dict):
         return {str(k): _jsonable(v) for k, v in x.items()}
     if isinstance(x, (list, tuple)):
