@@ -5,6 +5,7 @@ that dies costs only time, and one CPU draws everything in the parent without st
 import concurrent.futures as cf
 import os
 import re
+import time
 from pathlib import Path
 
 import numpy as np
@@ -45,6 +46,11 @@ def _scatter_job() -> FigureJob:
                                             "title": "REQ: metric against each parameter"})
 
 
+def _pid_after(seconds: float) -> str:
+    time.sleep(seconds)
+    return str(os.getpid())
+
+
 def _dies_in_a_worker(**args) -> str:
     if os.getpid() != PARENT:
         os._exit(3)  # the worker dies as an out-of-memory kill would end it
@@ -74,6 +80,15 @@ def test_a_worker_draws_the_parent_s_png_and_a_dead_worker_costs_only_time():
     with render.Renderer(2) as figures:
         dead = figures.submit(FigureJob(_dies_in_a_worker, job.args))
         assert dead.get() == draw(job)  # drawn again in the parent
+
+
+def test_a_png_no_worker_has_started_is_drawn_by_the_parent_not_waited_for():
+    """Both workers busy and the pool's queue full: the parent takes the last job back and runs it."""
+    with render.Renderer(2) as figures:
+        busy = [figures.submit(FigureJob(_pid_after, {"seconds": 2.0})) for _ in range(5)]
+        last = figures.submit(FigureJob(_pid_after, {"seconds": 0.0}))
+        assert last.get() == str(PARENT)
+        assert all(b.get() != str(PARENT) for b in busy[:2])  # the first two ran in the workers
 
 
 def test_one_cpu_draws_in_the_parent_without_a_process(run_data, monkeypatch):
