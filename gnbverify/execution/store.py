@@ -69,7 +69,7 @@ def _plain(x):
 
 
 def _tuples(x):
-    return tuple(_tuples(v) for v in x) if isinstance(x, list) else x
+    return tuple([_tuples(v) for v in x]) if type(x) is list else x  # json.loads makes exact lists
 
 
 def dumps(obj) -> str:

@@ -11,15 +11,11 @@ import json
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
-import matplotlib
+import numpy as np
+import pandas as pd
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
-
-from .modes import MODES  # noqa: E402
-from .result import SimResult  # noqa: E402
+from .modes import MODES
+from .result import SimResult
 
 # (file name, title, column prefix, y label) - the paper's figures plus wheel momentum
 _VECTOR_PLOTS = (
@@ -71,8 +67,20 @@ def _time_axis(ts):
     return (t / 3600.0, "time [h]", 3600.0) if t.iloc[-1] > 3 * 3600 else (t / 60.0, "time [min]", 60.0)
 
 
+def _pyplot():
+    """pyplot on the Agg backend, imported when a figure is drawn: the tables, and the report
+    reading a kept case back, need no matplotlib."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
 def plot_case(result: SimResult, out_dir: Path) -> list[Path]:
     """Write the PNG figures of one case into ``out_dir`` (shaded by mode); returns their paths."""
+    plt = _pyplot()
     ts = result.timeseries
     t, tlabel, scale = _time_axis(ts)
     spans = mode_intervals(ts["t_s"].to_numpy(float), ts["mode"].astype(str).to_numpy())
