@@ -178,12 +178,12 @@ def _draw_driver_scatter(vals: np.ndarray, positive: np.ndarray, thr: float, pan
     axes = fig.subplots(nrow, ncol, sharey=True, squeeze=False).ravel()  # one metric axis: labels on the left only
     for ax in axes[len(panels):]:
         ax.set_visible(False)
+    axes[0].set_ylim(lo, hi)  # once: the shared axes take it (per panel it was passed to every sibling again)
     for panel, ax in zip(panels, axes):
         x, categories, rule = panel["x"], panel["categories"], panel["rule"]
         ax.plot(x[~positive], shown[~positive], ".", ms=3, color="tab:green", alpha=0.6)
         ax.plot(x[positive], shown[positive], "x", ms=4, color="tab:red", alpha=0.8)
         ax.axhline(thr, color="k", ls="--", lw=0.7)
-        ax.set_ylim(lo, hi)
         span = "0.85" if panel["driver"] else "0.93"
         xmin, xmax = np.nanmin(x), np.nanmax(x)
         if categories is not None:
