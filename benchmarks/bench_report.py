@@ -15,7 +15,8 @@ Run from the repository root:
   run, so what is timed is the start-up (imports), ``prepare`` (the plan, the life's epochs),
   reading the cases back and the report; wall and CPU seconds (this process's children: the
   command and its figure workers), best of ``--repeats``. Each ``--code DIR`` is a checkout whose
-  ``gnbverify`` is put on ``PYTHONPATH`` (default: this one); several are run interleaved, so
+  ``gnbverify`` is put on ``PYTHONPATH`` (default: this one; ``python -P``, so that the working
+  directory's own ``gnbverify`` does not come first); several are run interleaved, so
   that they share the machine's load. The copies are resumed from this directory under one
   path, so their reports can be compared with ``tools/same_report.py``.
 """
@@ -93,7 +94,7 @@ def resume(folder: Path, codes: list[Path], repeats: int, profile: str) -> None:
                 load = os.getloadavg()[0]
                 before = resource.getrusage(resource.RUSAGE_CHILDREN)
                 t0 = time.perf_counter()
-                subprocess.run([sys.executable, "-m", "gnbverify", "run", "requirements/", "--profile", profile,
+                subprocess.run([sys.executable, "-P", "-m", "gnbverify", "run", "requirements/", "--profile", profile,
                                 "--out", str(out), "--resume", str(out / folder.name), "--quiet"], cwd=ROOT,
                                env={**os.environ, "PYTHONPATH": str(code)}, stdout=subprocess.DEVNULL)
                 wall = time.perf_counter() - t0
