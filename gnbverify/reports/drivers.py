@@ -31,7 +31,6 @@ import warnings
 from collections.abc import Sequence
 
 import numpy as np
-from numba import njit
 
 from .parameters import Parameter
 
@@ -67,35 +66,6 @@ def _best(s: np.ndarray, circular: bool) -> np.ndarray:
     if circular:
         return np.maximum(s.max(axis=1), 0.0) - np.minimum(s.min(axis=1), 0.0)
     return np.abs(s).max(axis=1)
-
-
-@njit(cache=True)
-def _permuted_j_nb(labels: np.ndarray, columns: np.ndarray, cut: np.ndarray, circular: bool) -> tuple[np.ndarray, np.ndarray]:
-    """Youden's J of the best rule (:func:`_best` of :func:`_cut_sums`) for every row of
-    ``labels`` (one relabelling of the cases per row, True = failing), on the cases
-    ``columns`` (in the order of their sorted values); ``cut[k]`` says whether a cut follows the
-    k + 1 lowest values. Returns (J, whether the row has both classes): the same sums as
-    :func:`_cut_sums`, in the same floating-point operations, without the (rows, cases) arrays."""
-    m, n = labels.shape[0], columns.size
-    j = np.zeros(m)
-    both = np.zeros(m, np.bool_)
-    for r in range(m):
-        n_fail = 0
-        for k in range(n):
-            n_fail += labels[r, columns[k]]
-        if n_fail == 0 or n_fail == n:
-            continue
-        both[r] = True
-        n_pass = n - n_fail
-        fails, hi, lo, any_cut = 0, -np.inf, np.inf, False
-        for k in range(n - 1):
-            fails += labels[r, columns[k]]
-            if cut[k]:
-                s = fails / n_fail - (k + 1 - fails) / n_pass
-                hi, lo, any_cut = max(hi, s), min(lo, s), True
-        if any_cut:
-            j[r] = max(hi, 0.0) - min(lo, 0.0) if circular else max(hi, -lo)
-    return j, both
 
 
 def _rule(xs: np.ndarray, cuts: np.ndarray, s: np.ndarray, circular: bool, period: float | None) -> dict:
@@ -192,8 +162,10 @@ def analyse(requirement_id: str, metrics: np.ndarray, labels: np.ndarray, what: 
         else:
             xs, cuts, s = _cut_sums(x, lab[None, :])
             j_obs = float(_best(s, circular)[0])
+            from .separation import permuted_j_nb  # numba: not imported by `gnbverify list`
+
             order = np.argsort(x, kind="stable")
-            j_perm, both = _permuted_j_nb(perms, np.flatnonzero(ok)[order], xs[1:] != xs[:-1], circular)
+            j_perm, both = permuted_j_nb(perms, np.flatnonzero(ok)[order], xs[1:] != xs[:-1], circular)
             j_perm, n_perm = j_perm[both], int(both.sum())
             rule = _rule(xs, cuts, s[0], circular, p.period)
             inside = _inside(x, rule, p.period)
