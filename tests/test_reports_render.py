@@ -57,7 +57,7 @@ def _dies_in_a_worker(**args) -> str:
     return _draw_driver_scatter(**args)
 
 
-def test_two_workers_write_the_report_one_process_writes(run_data):
+def test_two_workers_write_the_same_report_as_one_process(run_data):
     """The report from the same folder with its figures drawn in the parent and in two workers:
     every file identical, the HTML's PNGs included (the same code draws them from the same data)."""
     folder = Path(run_data.folder)

@@ -15,12 +15,15 @@ import io
 import math
 import re
 from collections.abc import Callable, Mapping, Sequence
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
 from ..config.units import UnitError, to_si
 from .drivers import classes
+
+if TYPE_CHECKING:  # matplotlib is imported where a figure is drawn
+    from matplotlib.figure import Figure
 
 GROUP_COLOURS = ("tab:blue", "tab:orange", "tab:purple", "tab:brown", "tab:pink", "tab:olive", "tab:cyan", "tab:gray")
 
@@ -37,7 +40,7 @@ def draw(job: FigureJob) -> str:
     return job.draw(**job.args)
 
 
-def png(fig, tight: bool = True) -> str:
+def png(fig: Figure, tight: bool = True) -> str:
     """The figure as base64 PNG (for a data URI); ``tight`` crops it to its content (a second
     rendering pass: the grid of driver scatter plots is laid out by hand instead)."""
     buf = io.BytesIO()
