@@ -150,21 +150,26 @@ def analyse(requirement_id: str, metrics: np.ndarray, labels: np.ndarray, what: 
         if np.unique(x).size < 2 or lab.all() or not lab.any():
             continue
         circular = p.period is not None
-        relabelled = perms[:, ok]
-        relabelled = relabelled[relabelled.any(axis=1) & ~relabelled.all(axis=1)]  # both classes present
         if p.categories is not None:
+            relabelled = perms[:, ok]
+            relabelled = relabelled[relabelled.any(axis=1) & ~relabelled.all(axis=1)]  # both classes present
             j, chosen = _categorical(x, lab[None, :])
             j_obs = float(j[0])
             j_perm = _categorical(x, relabelled)[0]
             rule = {"type": "in", "values": [p.categories[int(c)] for c in chosen]}
             inside = np.isin(x, chosen)
+            n_perm = len(relabelled)
         else:
             xs, cuts, s = _cut_sums(x, lab[None, :])
             j_obs = float(_best(s, circular)[0])
-            j_perm = _best(_cut_sums(x, relabelled)[2], circular)
+            from .separation import permuted_j_nb  # numba: not imported by `gnbverify list`
+
+            order = np.argsort(x, kind="stable")
+            j_perm, both = permuted_j_nb(perms, np.flatnonzero(ok)[order], xs[1:] != xs[:-1], circular)
+            j_perm, n_perm = j_perm[both], int(both.sum())
             rule = _rule(xs, cuts, s[0], circular, p.period)
             inside = _inside(x, rule, p.period)
-        p_value = (1 + int(np.sum(j_perm >= j_obs - 1e-12))) / (1 + len(relabelled))
+        p_value = (1 + int(np.sum(j_perm >= j_obs - 1e-12))) / (1 + n_perm)
         categorical = circular or p.categories is not None
         rho, rho_p = (None, None) if categorical else _spearman(x, metrics[ok])
         scored.append({"parameter": p.label, "name": p.name, "unit": p.unit, "source": p.source,
