@@ -82,6 +82,24 @@ def test_a_worker_draws_the_parent_s_png_and_a_dead_worker_costs_only_time():
         assert dead.get() == draw(job)  # drawn again in the parent
 
 
+def _hangs_in_a_worker(**args) -> str:
+    if os.getpid() != PARENT:
+        time.sleep(3600)  # a worker deadlocked after the fork
+    return str(os.getpid())
+
+
+def test_a_hung_worker_costs_the_timeout_and_its_figure_is_drawn_by_the_parent(monkeypatch):
+    """A figure a worker started but does not deliver within FIGURE_TIMEOUT is drawn by the parent,
+    and closing the renderer stops the hung worker instead of waiting for it."""
+    monkeypatch.setattr(render, "FIGURE_TIMEOUT", 1.0)
+    t0 = time.perf_counter()
+    with render.Renderer(2) as figures:
+        hung = figures.submit(FigureJob(_hangs_in_a_worker, {}))
+        time.sleep(0.5)  # let a worker take it
+        assert hung.get() == str(PARENT)
+    assert time.perf_counter() - t0 < 30.0
+
+
 def test_a_png_no_worker_has_started_is_drawn_by_the_parent_not_waited_for():
     """Both workers busy and the pool's queue full: the parent takes the last job back and runs it."""
     with render.Renderer(2) as figures:
