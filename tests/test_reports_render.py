@@ -88,16 +88,61 @@ def _hangs_in_a_worker(**args) -> str:
     return str(os.getpid())
 
 
-def test_a_hung_worker_costs_the_timeout_and_its_figure_is_drawn_by_the_parent(monkeypatch):
-    """A figure a worker started but does not deliver within FIGURE_TIMEOUT is drawn by the parent,
-    and closing the renderer stops the hung worker instead of waiting for it."""
+def test_a_hung_worker_costs_one_timeout_and_the_parent_draws_the_rest(monkeypatch):
+    """A figure a worker keeps past FIGURE_TIMEOUT is drawn by the parent, and so is every figure
+    after it, without waiting again; closing the renderer stops the hung workers instead of
+    waiting for them."""
     monkeypatch.setattr(render, "FIGURE_TIMEOUT", 1.0)
     t0 = time.perf_counter()
     with render.Renderer(2) as figures:
-        hung = figures.submit(FigureJob(_hangs_in_a_worker, {}))
-        time.sleep(0.5)  # let a worker take it
-        assert hung.get() == str(PARENT)
+        hung = [figures.submit(FigureJob(_hangs_in_a_worker, {})) for _ in range(4)]
+        time.sleep(0.5)  # let the workers take them
+        assert hung[0].get() == str(PARENT)
+        t1 = time.perf_counter()
+        assert [h.get() for h in hung[1:]] == [str(PARENT)] * 3
+        assert figures.submit(FigureJob(_pid_after, {"seconds": 0.0})).get() == str(PARENT)
+        assert time.perf_counter() - t1 < 0.5  # no second timeout
     assert time.perf_counter() - t0 < 30.0
+
+
+def test_a_hung_figure_nobody_asks_for_does_not_block_the_end(monkeypatch):
+    monkeypatch.setattr(render, "FIGURE_TIMEOUT", 1.0)
+    t0 = time.perf_counter()
+    with render.Renderer(2) as figures:
+        figures.submit(FigureJob(_hangs_in_a_worker, {}))
+        time.sleep(0.5)
+    assert time.perf_counter() - t0 < 30.0
+
+
+def _orphan_workers(pid_file: str) -> None:
+    """In a child process: start a renderer, write its workers' pids, then die without cleaning up."""
+    figures = render.Renderer(2)
+    figures.submit(FigureJob(_pid_after, {"seconds": 3600.0}))
+    figures.submit(FigureJob(_pid_after, {"seconds": 3600.0}))
+    time.sleep(0.5)
+    Path(pid_file).write_text(" ".join(str(p) for p in figures._pool._processes))
+    os._exit(0)  # as a SIGKILL or an unhandled SIGTERM ends the parent: no __exit__
+
+
+@pytest.mark.skipif(not os.sys.platform.startswith("linux"), reason="PR_SET_PDEATHSIG is Linux's")
+def test_the_figure_workers_end_with_their_parent(tmp_path):
+    pid_file = tmp_path / "pids"
+    child = os.fork()
+    if child == 0:
+        try:
+            _orphan_workers(str(pid_file))
+        finally:
+            os._exit(1)
+    os.waitpid(child, 0)
+    pids = [int(p) for p in pid_file.read_text().split()]
+    assert len(pids) == 2
+    deadline = time.time() + 10.0
+    alive = pids
+    while alive and time.time() < deadline:
+        alive = [p for p in pids if Path(f"/proc/{p}").exists() and
+                 Path(f"/proc/{p}/stat").read_text().split()[2] != "Z"]
+        time.sleep(0.1)
+    assert not alive
 
 
 def test_a_png_no_worker_has_started_is_drawn_by_the_parent_not_waited_for():

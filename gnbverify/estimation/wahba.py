@@ -296,9 +296,10 @@ def quest_in_work_nb(b: np.ndarray, r: np.ndarray, w: np.ndarray, min_separation
     # the solution's vectors and matrices as views of the work array: the unit vectors; the
     # profile B, and S and the rows z, S z, S^2 z of the frame solved in and of a frame turned by
     # 180 deg (with its B); the closed-form vectors of the two frames and the turn's quaternion
-    units = work[: 6 * n].reshape((2, n, 3))
-    mats = work[6 * n : 6 * n + 54].reshape((6, 3, 3))
-    vecs = work[6 * n + 54 : 6 * n + 66].reshape((3, 4))
+    o = QUEST_WORK_PER_VECTOR * n
+    units = work[:o].reshape((2, n, 3))
+    mats = work[o : o + 54].reshape((6, 3, 3))
+    vecs = work[o + 54 : o + QUEST_WORK_FIXED].reshape((3, 4))
     bm, s, zv, bt, s_t, zv_t = mats[0], mats[1], mats[2], mats[3], mats[4], mats[5]
     v, v_t = vecs[0], vecs[1]
     if not _attitude_profile_into_nb(b, r, w, min_separation_rad, units[0], units[1], bm):
