@@ -383,6 +383,32 @@ def test_epoch_over_a_year_at_a_fixed_ltan_moves_the_node_with_the_sun(tmp_path)
     assert np.mod(d_sun - np.radians(0.98565 * d_days) + np.pi, 2 * np.pi) - np.pi == pytest.approx(0.0, abs=0.01)
 
 
+def test_the_report_s_ltan_and_beta_are_at_each_case_s_drawn_epoch(tmp_path):
+    """The report's derived LTAN and beta columns (reports.parameters.case_parameters) take each
+    case's own drawn epoch: at a fixed LTAN the node moves with the Sun over the drawn dates, so
+    the LTAN reads 2.35 h in every case (at the scenario's nominal epoch it would scatter by hours
+    and show up as a spurious failure driver)."""
+    from types import SimpleNamespace
+
+    from gnbverify.environment.ephemeris import sun_position_eci
+    from gnbverify.orbit.geometry import beta_angle
+    from gnbverify.reports.parameters import case_parameters
+
+    path = _write(tmp_path, "- {path: epoch, distribution: uniform, low: 2024-03-20T00:00:00, "
+                            "high: 2025-03-20T00:00:00}\n", "orbit:\n  ltan: 2.35 h")
+    src = load_scenarios([path])["s1"]
+    outcomes, expected_beta = [], []
+    for spec, sc in expand(src, "quick"):
+        built = built_parameters(build_case(sc, seed=spec.seed))
+        outcomes.append(SimpleNamespace(spec=spec, built=built))
+        expected_beta.append(np.degrees(float(beta_angle(built["orbit.inclination"], built["orbit.raan"],
+                                                         sun_position_eci(sc.epoch)))))
+    columns = {p.name: p for p in case_parameters(outcomes, {"s1": src})}
+    np.testing.assert_allclose(columns["ltan"].values, 2.35, atol=1e-9)
+    np.testing.assert_allclose(columns["beta"].values, expected_beta, rtol=1e-12)
+    assert np.ptp(columns["beta"].values) > 1.0  # the seasons differ
+
+
 def test_a_case_whose_epoch_did_not_reach_the_model_is_a_mismatch(tmp_path):
     path = _write(tmp_path, "- {path: epoch, distribution: uniform, half_width: 182 d}\n", "orbit:\n  ltan: 2.35 h")
     spec, sc = make_case(load_scenarios([path])["s1"], 0, "quick")

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..config.sweep import EPOCH_KIND, epoch_seconds, resolve_path
+from ..config.sweep import EPOCH_KIND, epoch_from_seconds, epoch_seconds, resolve_path
 from ..config.units import SI_UNITS, UnitError, to_si
 
 _QUANTITY_KEYS = ("sigma", "low", "high", "half_width", "magnitude", "mean", "clip")
@@ -97,6 +97,9 @@ def _full_turn(d) -> bool:
 
 
 def _epoch(outcome, source):
+    """The case's epoch: drawn (a Monte Carlo date), from its grid point, or the scenario's."""
+    if "epoch" in outcome.spec.drawn:  # as the case's scenario takes it (execution.scenarios)
+        return epoch_from_seconds(outcome.spec.drawn["epoch"])
     if "epoch" not in outcome.spec.grid_values:
         return source.scenario.epoch
     from ..execution.plan import case_scenario
