@@ -33,7 +33,7 @@ import numpy as np
 from numba import njit
 
 from gnbverify.config.scenario import load_scenario_file
-from gnbverify.dynamics.truth import MAX_WHEELS, integrate_with_scratch_nb, truth_scratch_nb
+from gnbverify.dynamics.truth import integrate_with_scratch_nb, truth_scratch_nb
 from gnbverify.execution.harness import load_configuration
 from gnbverify.execution.plan import make_case
 from gnbverify.simulation import closed_loop as cl
@@ -109,8 +109,7 @@ def _truth(states, at_ticks, truth, cmds, fss, n):
 @njit
 def _log_rows(rows, states, at_ticks, truth, sensors, senses, fss, cmds, mission, log, n, every):
     j = 0
-    scratch = cl.LogScratch(truth_scratch_nb(states.shape[1]), np.empty(MAX_WHEELS), np.empty(3), np.empty(3),
-                            np.empty((3, 3)))
+    scratch = cl.log_scratch_nb(truth_scratch_nb(states.shape[1]))
     for k in range(0, n, every):
         cl.log_row_nb(rows[j], states[k], at_ticks[k], truth, sensors, senses[k], fss[k], cmds[k], mission, log.hold,
                       scratch)

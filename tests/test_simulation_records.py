@@ -187,7 +187,7 @@ def test_the_sensing_and_log_scratches_carry_nothing_between_calls(short_case):
     the loop makes them once per run): NaN-filled work arrays give the records of zero-filled ones,
     bit for bit, at attitudes where the star tracker tracks and where it is blinded or starting,
     with and without a scheduled target, torquers on and duty-cycled."""
-    from gnbverify.dynamics.truth import MAX_WHEELS, truth_scratch_nb
+    from gnbverify.dynamics.truth import truth_scratch_nb
 
     case = build_case(short_case, seed=5)
     rng = np.random.default_rng(1)
@@ -220,7 +220,7 @@ def test_the_sensing_and_log_scratches_carry_nothing_between_calls(short_case):
         rows = []
         for fill in (np.zeros_like, _nan_filled):
             ts = truth_scratch_nb(state.shape[0])
-            log_scratch = cl.LogScratch(ts, np.empty(MAX_WHEELS), np.empty(3), np.empty(3), np.empty((3, 3)))
+            log_scratch = cl.log_scratch_nb(ts)
             log_scratch = (type(log_scratch)(type(ts)(*(np.zeros_like(a) for a in ts)),
                                              *(np.zeros_like(a) for a in log_scratch[1:]))
                            if fill is np.zeros_like else _nan_filled(log_scratch))

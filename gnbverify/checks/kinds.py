@@ -92,10 +92,6 @@ class _Statistic(CheckParams):
         return "/".join(self.mode_set)
 
 
-def _in_modes(log: TimeSeries, modes: tuple[str, ...]) -> np.ndarray:
-    return log.isin("mode", modes)
-
-
 def scheduled_mask(t: np.ndarray, schedule: pd.DataFrame, acquisition: float) -> np.ndarray:
     """Samples inside a target slot of ``schedule`` (``start_s``; a slot ends at the next start, the
     last at the end of the log) at or after its start plus ``acquisition``."""
@@ -120,7 +116,7 @@ def _mask(result: SimResult, p: _Statistic) -> np.ndarray:
             raise MetricUndefined("during 'scheduled' needs a scenario with targets")
         mask = _scheduled(result, p.acquisition)
     else:
-        mask = _in_modes(result.log, p.mode_set)
+        mask = result.log.isin("mode", p.mode_set)
     if p.sources is not None:
         mask = mask & result.log.isin("ad_source", p.sources)
     return mask

@@ -131,15 +131,18 @@ def case_parameters(outcomes: Sequence, sources: Mapping) -> list[Parameter]:
             col = columns[(source, name)] = {"unit": unit, "values": np.full(n, np.nan), "period": period}
         col["values"][k] = value
 
-    drawn_columns: dict[str, list] = {}
+    drawn_columns: dict[str, tuple[list, bool]] = {}  # per scenario: its drawn columns, its node drawn over a turn
     nodes: dict[object, tuple] = {}  # epoch -> the cases' rows, their nodes, the Sun (the LTAN below)
     for k, o in enumerate(outcomes):
         src = sources.get(o.spec.scenario_id)
         if src is None:
             continue
         if o.spec.scenario_id not in drawn_columns:
-            drawn_columns[o.spec.scenario_id] = _drawn_columns(src)
-        for d, spec, unit, scale, period in drawn_columns[o.spec.scenario_id]:
+            cols = _drawn_columns(src)
+            circular = any(d.path == "orbit.raan" and period is not None for d, *_, period in cols)
+            drawn_columns[o.spec.scenario_id] = (cols, circular)
+        cols, circular = drawn_columns[o.spec.scenario_id]
+        for d, spec, unit, scale, period in cols:
             if d.path not in o.spec.drawn:
                 continue
             if spec.kind == EPOCH_KIND:  # a drawn date: days from the scenario's own epoch
@@ -155,7 +158,6 @@ def case_parameters(outcomes: Sequence, sources: Mapping) -> list[Parameter]:
                     put("drawn", f"{d.path}.{'.'.join(map(str, idx))}", unit, k, float(value[idx]))
             if value.size == 3 and d.distribution != "uniform_rotation":
                 put("derived", f"|{d.path}|", unit, k, float(np.linalg.norm(value)))
-        circular = any(d.path == "orbit.raan" and period is not None for d, *_, period in drawn_columns[o.spec.scenario_id])
         _put_orbit_geometry(o, src, k, put, nodes, circular)
     if nodes:
         from ..orbit.geometry import ltan_hours

@@ -214,16 +214,22 @@ class LogScratch(NamedTuple):
 
 
 @njit(cache=True)
-def _angle(u, v):
-    c = (u[0] * v[0] + u[1] * v[1] + u[2] * v[2]) / np.sqrt(dot3_nb(u, u) * dot3_nb(v, v))
-    return np.arccos(min(1.0, max(-1.0, c)))
+def log_scratch_nb(truth: TruthScratch) -> LogScratch:
+    """A :class:`LogScratch` around the truth's work arrays ``truth``."""
+    return LogScratch(truth, np.empty(MAX_WHEELS), np.empty(3), np.empty(3), np.empty((3, 3)))
 
 
 @njit(cache=True, inline="always")
 def _angle3(x, y, z, v):
-    """:func:`_angle` of the vector ``(x, y, z)`` and ``v``, the same operations, without an array."""
+    """Angle [rad] between the vector ``(x, y, z)`` and ``v`` (no array)."""
     c = (x * v[0] + y * v[1] + z * v[2]) / np.sqrt((x * x + y * y + z * z) * dot3_nb(v, v))
     return np.arccos(min(1.0, max(-1.0, c)))
+
+
+@njit(cache=True)
+def _angle(u, v):
+    """Angle [rad] between the vectors ``u`` and ``v``."""
+    return _angle3(u[0], u[1], u[2], v)
 
 
 @njit(cache=True, inline="always")
@@ -396,7 +402,7 @@ def run_closed_loop_nb(state, truth, sensors, noise, fsw, mission, log, k0, k1):
     at_tick = np.zeros(1, dtype=TRUTH_AT_TICK)
     scratch = truth_scratch_nb(state.shape[0])  # the integrator's work arrays, reused by every tick
     sense_scratch = sense_scratch_nb(sensors, noise)
-    log_scratch = LogScratch(scratch, np.empty(MAX_WHEELS), np.empty(3), np.empty(3), np.empty((3, 3)))
+    log_scratch = log_scratch_nb(scratch)
     dt_fsw = truth.dt_fsw
     for k in range(k0, k1):
         t = k * dt_fsw

@@ -122,9 +122,7 @@ class TimeSeries:
                 mask = self._frame[name].isin(key[1]).to_numpy()
             else:
                 col = self._column(name)
-                mask = np.zeros(col.codes.shape, bool)
-                for code in (code for code, label in col.names.items() if label in key[1]):
-                    mask |= col.codes == code
+                mask = np.isin(col.codes, [code for code, label in col.names.items() if label in key[1]])
             self._masks[key] = read_only(mask)
         return self._masks[key]
 
