@@ -72,3 +72,36 @@ def test_cached_unit_conversion_gives_the_same_scenario_and_errors(monkeypatch):
     for _ in range(2):
         with pytest.raises(units.UnitError, match="not an angle"):
             units.to_si("3 m", "angle")
+
+
+
+def test_a_worker_task_runs_blas_on_one_thread():
+    """A worker runs its case with every BLAS library on one thread
+    (:func:`gnbverify.execution.runner.single_thread_blas`): OpenBLAS's own threads would spin
+    against the other workers. Checked in a fresh process that has first given BLAS two threads,
+    so that the test fails without the limit on any machine."""
+    import json
+    import subprocess
+    import sys
+
+    code = """
+import json
+import numpy, scipy.linalg
+from threadpoolctl import threadpool_info, threadpool_limits
+threadpool_limits(2, user_api="blas")
+from gnbverify.config.scenario import Scenario
+from gnbverify.execution.plan import CaseSpec
+from gnbverify.execution.runner import work
+def threads():
+    return sorted(i["num_threads"] for i in threadpool_info() if i["user_api"] == "blas")
+before = threads()
+sc = Scenario.model_validate({"id": "blas", "epoch": "2024-03-20T00:00:00", "duration": "5 s",
+                              "targets": [{"name": "Alpha Circini"}]})
+out = work(CaseSpec("blas", 0, 0, 0, 0, 0, {}, {}), sc, [])
+print(json.dumps({"error": out.error, "before": before, "after": threads()}))
+"""
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=600)
+    assert res.returncode == 0, res.stderr
+    got = json.loads(res.stdout.strip().splitlines()[-1])
+    assert got["error"] is None
+    assert 2 in got["before"] and got["after"] and set(got["after"]) == {1}, got

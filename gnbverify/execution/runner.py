@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import dataclasses
 import faulthandler
+import functools
 import os
 import signal
 import threading
@@ -23,6 +24,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 from ..checks import CHECKS, CheckParams, MetricUndefined
 from ..checks.metrics import runs
@@ -218,11 +220,28 @@ def _kill_self() -> None:
     os.kill(os.getpid(), signal.SIGKILL)
 
 
+@functools.cache
+def single_thread_blas() -> None:
+    """Run the BLAS libraries of this process on one thread, once per process.
+
+    A case's matrix products are small (``(m, 3) @ (3, n)`` in the planner at most), yet OpenBLAS
+    hands them to its other threads, which then spin waiting for more work on the cores the other
+    workers need: a two-target case took 0.35 s of CPU instead of 0.24 s, its planner 113 ms
+    instead of 55 (benchmarks/README.md). The workers are the parallelism; BLAS's own threads only
+    compete with them. numpy and scipy each bring an OpenBLAS (scipy's serves ``scipy.linalg``
+    and numba's ``np.dot``); scipy's is loaded here so that both are limited."""
+    import scipy.linalg  # noqa: F401  (loads scipy's BLAS before the limit is set)
+
+    threadpool_limits(1, user_api="blas")
+
+
 def work(spec: CaseSpec, scenario: Scenario, calls: Sequence[CheckCall],
          watchdog_s: float | None = None, keep: bool = False) -> CaseOutcome:
-    """A worker's task: one case. With ``watchdog_s`` the process kills itself when the case runs
-    longer than that (the Dask backend's ``--case-timeout``: the worker's nanny replaces it);
-    ``keep`` returns the whole time series (``--keep-timeseries``)."""
+    """A worker's task: one case, with BLAS on one thread (:func:`single_thread_blas`). With
+    ``watchdog_s`` the process kills itself when the case runs longer than that (the Dask
+    backend's ``--case-timeout``: the worker's nanny replaces it); ``keep`` returns the whole time
+    series (``--keep-timeseries``)."""
+    single_thread_blas()
     timer = None
     if watchdog_s is not None:
         timer = threading.Timer(watchdog_s, _kill_self)
