@@ -8,7 +8,7 @@ import pytest
 
 from gnbverify.checks import CHECKS
 from gnbverify.checks.kinds import scheduled_mask
-from gnbverify.execution.runner import intervals, shading
+from gnbverify.execution.runner import Shading
 from tests.test_harness_checks import DT, make_result
 
 
@@ -21,10 +21,10 @@ def test_intervals_are_the_runs_widened_by_half_a_log_step_and_clipped_to_the_lo
     t = np.arange(10) * 10.0
     mask = np.zeros(10, bool)
     mask[[0, 2, 3, 4, 7]] = True
-    assert intervals(t, mask) == [[0.0, 5.0], [15.0, 45.0], [65.0, 75.0]]
+    assert Shading(t).intervals(mask) == [[0.0, 5.0], [15.0, 45.0], [65.0, 75.0]]
     mask[:] = True
-    assert intervals(t, mask) == [[0.0, 90.0]]
-    assert intervals(t, np.zeros(10, bool)) == []
+    assert Shading(t).intervals(mask) == [[0.0, 90.0]]
+    assert Shading(t).intervals(np.zeros(10, bool)) == []
 
 
 def test_the_modes_a_check_reads_are_shaded_and_nothing_else():
@@ -36,7 +36,7 @@ def test_the_modes_a_check_reads_are_shaded_and_nothing_else():
     assert np.array_equal(v.modes["TRACK"], mode == "TRACK")
     v = _view("pointing_error", r, statistic="max", modes=["ACQUIRE", "REPOINT"])
     assert list(v.modes) == ["ACQUIRE", "REPOINT"] and np.array_equal(v.modes["REPOINT"], mode == "REPOINT")
-    spans = shading(r.timeseries["t_s"].to_numpy(), v.modes, v.windows)
+    spans = Shading(r.timeseries["t_s"].to_numpy()).of(v.modes, v.windows)
     assert spans["modes"] == {"ACQUIRE": [[0.0, 19 * DT + DT / 2]], "REPOINT": [[50 * DT - DT / 2, 59 * DT]]}
 
 

@@ -16,7 +16,7 @@ import pytest
 
 from gnbverify.checks import CHECKS, MetricUndefined
 from gnbverify.estimation.sources import Source
-from gnbverify.execution.runner import Shading, intervals
+from gnbverify.execution.runner import Shading
 from gnbverify.simulation import closed_loop as cl
 from gnbverify.simulation.modes import MODES, Mode
 from gnbverify.simulation.result import SimResult, TimeSeries
@@ -236,6 +236,6 @@ def test_shading_of_a_case_is_each_masks_own_intervals():
     for _ in range(2):  # the second pass reads what the first found
         for m in masks:
             spans = shading.intervals(m)
-            assert spans == intervals(t, m)
+            assert spans == Shading(t).intervals(m)  # a new one finds the same
             spans.append([0.0, 0.0])  # a caller's list is its own
     assert shading.intervals(masks[Mode.TRACK]) == [[25.0, 55.0], [65.0, 85.0]]

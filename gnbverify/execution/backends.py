@@ -27,6 +27,7 @@ from dataclasses import dataclass
 
 from ..config.errors import ConfigError
 from ..config.scenario import Scenario
+from ..cpus import default_workers
 from .plan import CaseSpec
 from .runner import CaseOutcome, CheckCall, work
 
@@ -42,14 +43,6 @@ class Job:
     tries: int = 0
     keep: bool = False
     """Return the case's whole time series (``--keep-timeseries``)."""
-
-
-def default_workers() -> int:
-    """The CPUs this process may run on (``os.sched_getaffinity``; ``os.cpu_count`` where it does not exist)."""
-    try:
-        return len(os.sched_getaffinity(0))
-    except AttributeError:
-        return os.cpu_count() or 1
 
 
 def _signal_name(code: int | None) -> str:

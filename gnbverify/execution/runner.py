@@ -138,17 +138,6 @@ class Shading:
                 "windows": {k: self.intervals(m) for k, m in windows.items()}}
 
 
-def intervals(t: np.ndarray, mask: np.ndarray) -> list[list[float]]:
-    """The time intervals ``[t0, t1]`` of the runs of True samples, each widened by half a log
-    step on either side, clipped to the log (:meth:`Shading.intervals`)."""
-    return Shading(t).intervals(mask)
-
-
-def shading(t: np.ndarray, modes: Mapping[str, np.ndarray], windows: Mapping[str, np.ndarray]) -> dict:
-    """The intervals one check's plot shades (:meth:`Shading.of`; a case's checks share one :class:`Shading`)."""
-    return Shading(t).of(modes, windows)
-
-
 def run_case(spec: CaseSpec, scenario: Scenario, calls: Sequence[CheckCall], keep: bool = False) -> CaseOutcome:
     """Simulate one case and evaluate its checks; exceptions become errors of the outcome.
 

@@ -20,6 +20,7 @@ import jinja2
 import numpy as np
 import pandas as pd
 
+from ..cpus import default_workers
 from ..simulation.command import command_line
 from ..verdicts import ERROR, FAIL, GOAL_NOT_MET, INCOMPLETE, INCONCLUSIVE, MISSING_EVIDENCE, NOT_RUN, PASS
 from .drivers import requirement_drivers
@@ -378,12 +379,8 @@ def _lifetime_section(data, plots: dict[str, str]) -> str:
 
 def report_workers(data) -> int:
     """Processes that draw the report's figures: the run's ``workers``, at most the CPUs this
-    process may run on."""
-    try:
-        cpus = len(os.sched_getaffinity(0))
-    except AttributeError:
-        cpus = os.cpu_count() or 1
-    return max(1, min(int(getattr(data.config, "workers", 1) or 1), cpus))
+    process may run on (:func:`~gnbverify.cpus.default_workers`)."""
+    return max(1, min(int(getattr(data.config, "workers", 1) or 1), default_workers()))
 
 
 def write_report(data, workers: int | None = None) -> Path:

@@ -56,13 +56,15 @@ class LogField:
     ``unit`` is the column's unit suffix (a key of :data:`~gnbverify.simulation.result.SI_PER_UNIT`;
     the record holds SI, the column SI divided by the unit's size); ``components`` name the
     columns of a vector (``name_x_unit``...); ``labels`` turns integer codes into names;
-    ``boolean`` makes a 0/1 column a bool.
+    ``categorical`` shows such a column as a categorical with every name of its enum, in code
+    order (whether or not the case met them); ``boolean`` makes a 0/1 column a bool.
     """
 
     name: str
     unit: str = ""
     components: tuple[str, ...] | str = ()
     labels: type[enum.IntEnum] | str | None = None
+    categorical: bool = False
     boolean: bool = False
     doc: str = ""
 
@@ -75,7 +77,7 @@ class LogField:
 
 LOG_FIELDS = (
     LogField("t", "s", doc="time since the epoch"),
-    LogField("mode", labels=Mode, doc="flight-software mode"),
+    LogField("mode", labels=Mode, categorical=True, doc="flight-software mode"),
     LogField("target", labels="targets", doc="scheduled target ('' before the first slot)"),
     LogField("q_true", components=QUAT, doc="true attitude quaternion (scalar-last, ECI to body)"),
     LogField("q_est", components=QUAT, doc="estimated attitude quaternion"),
@@ -442,14 +444,16 @@ def timeseries_columns(rows: np.ndarray, n_wheels: int, target_names: list[str])
     function giving the column (:class:`~gnbverify.simulation.result.TimeSeries` calls it when
     the column is first read). A label field gives its integer codes and their names
     (:class:`~gnbverify.simulation.result.Labels`; target ``-1``, before the first slot, is ``""``),
-    a boolean field a bool array, the others their values in the column's unit."""
+    (with every name of its enum as the categories where the field is ``categorical``), a
+    boolean field a bool array, the others their values in the column's unit."""
     out: dict[str, Callable[[], Column]] = {}
     for f in LOG_FIELDS:
         names = column_names(f, n_wheels)
         if f.labels == "targets":
             out[names[0]] = partial(_label_column, rows, f.name, {-1: "", **dict(enumerate(target_names))})
         elif f.labels is not None:
-            out[names[0]] = partial(_label_column, rows, f.name, {int(m): m.name for m in f.labels})
+            out[names[0]] = partial(_label_column, rows, f.name, {int(m): m.name for m in f.labels},
+                                    tuple(m.name for m in f.labels) if f.categorical else None)
         elif f.boolean:
             out[names[0]] = partial(_boolean_column, rows, f.name)
         else:
@@ -458,8 +462,9 @@ def timeseries_columns(rows: np.ndarray, n_wheels: int, target_names: list[str])
     return out
 
 
-def _label_column(rows: np.ndarray, name: str, names: dict[int, str]) -> Labels:
-    return Labels(np.asarray(rows[name], dtype=float).astype(np.int64), names)
+def _label_column(rows: np.ndarray, name: str, names: dict[int, str],
+                  categories: tuple[str, ...] | None = None) -> Labels:
+    return Labels(np.asarray(rows[name], dtype=float).astype(np.int64), names, categories)
 
 
 def _boolean_column(rows: np.ndarray, name: str) -> np.ndarray:

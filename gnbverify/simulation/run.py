@@ -11,7 +11,7 @@ from tqdm import tqdm
 from . import closed_loop as cl
 from .build import MAX_EVENTS, CaseModel, build_case, built_parameters
 from .flight_software import COMMANDS, initial_state, new_work
-from .modes import MODES, Mode
+from .modes import Mode
 from .result import SI_PER_UNIT, SimResult, TimeSeries
 
 _CHUNK_TICKS = 3600
@@ -39,10 +39,7 @@ def run_case(case: CaseModel, progress: bool = False) -> tuple[np.ndarray, np.nd
 def timeseries_log(case: CaseModel, rows: np.ndarray) -> TimeSeries:
     """The log as time-series columns with unit-suffixed names
     (:data:`~gnbverify.simulation.closed_loop.LOG_FIELDS`); its table shows ``mode`` as a categorical."""
-    d = cl.timeseries_columns(rows, int(case.truth.params["n_wheels"]), list(case.slot_names))
-    mode = d["mode"]
-    d["mode"] = lambda: mode()._replace(categories=MODES)
-    return TimeSeries(d)
+    return TimeSeries(cl.timeseries_columns(rows, int(case.truth.params["n_wheels"]), list(case.slot_names)))
 
 
 PEAK_COLUMNS = {
