@@ -8,8 +8,12 @@ give the same results, bit for bit, as one built on its own.
 
 from __future__ import annotations
 
+import os
+from pathlib import Path
+
 import numpy as np
 import pandas as pd
+import pytest
 
 from gnbverify.config.scenario import Scenario
 from gnbverify.sensors import star_tracker as st_module
@@ -75,11 +79,18 @@ def test_cached_unit_conversion_gives_the_same_scenario_and_errors(monkeypatch):
 
 
 
+
+def _blas_threads() -> list[int]:
+    from threadpoolctl import threadpool_info
+
+    return sorted(i["num_threads"] for i in threadpool_info() if i["user_api"] == "blas")
+
+
 def test_a_worker_task_runs_blas_on_one_thread():
     """A worker runs its case with every BLAS library on one thread
     (:func:`gnbverify.execution.runner.single_thread_blas`): OpenBLAS's own threads would spin
-    against the other workers. Checked in a fresh process that has first given BLAS two threads,
-    so that the test fails without the limit on any machine."""
+    against the other workers. Checked in a fresh process (this checkout's package) that has
+    first given BLAS two threads, so that the test fails without the limit on any machine."""
     import json
     import subprocess
     import sys
@@ -100,8 +111,39 @@ sc = Scenario.model_validate({"id": "blas", "epoch": "2024-03-20T00:00:00", "dur
 out = work(CaseSpec("blas", 0, 0, 0, 0, 0, {}, {}), sc, [])
 print(json.dumps({"error": out.error, "before": before, "after": threads()}))
 """
-    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=600)
+    root = Path(__file__).resolve().parents[1]
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=600, cwd=root,
+                         env={**os.environ, "PYTHONPATH": str(root)})
     assert res.returncode == 0, res.stderr
     got = json.loads(res.stdout.strip().splitlines()[-1])
+    if 2 not in got["before"]:
+        pytest.skip(f"this BLAS cannot be given two threads ({got['before']}): nothing to limit")
     assert got["error"] is None
-    assert 2 in got["before"] and got["after"] and set(got["after"]) == {1}, got
+    assert got["after"] and set(got["after"]) == {1}, got
+
+
+def test_a_two_target_case_is_the_same_with_one_or_two_blas_threads():
+    """The limit changes how BLAS splits a product among threads, and for the products a case
+    makes that changes no number: their inner dimension is 3 (the planner's ``(m, 3) @ (3, n)``
+    Sun angles, ``r @ u``), and OpenBLAS splits the outputs among threads, not the sums. A long
+    sum would differ in the last bits. So one two-target case (planner, closed loop, checks' inputs)
+    at two BLAS threads and at one: every logged number, event and slot identical. (``simulate``
+    and the Python API run without the limit; a worker with it.)"""
+    from threadpoolctl import threadpool_limits
+
+    from gnbverify.execution.scenarios import load_scenarios
+
+    root = Path(__file__).resolve().parents[1]
+    sc = load_scenarios([root / "scenarios"])["multi_target_mc"].scenario
+    runs = []
+    for n in (2, 1):
+        with threadpool_limits(n, user_api="blas"):
+            if n == 2 and 2 not in _blas_threads():
+                pytest.skip("this BLAS cannot be given two threads")
+            runs.append(simulate(sc, case=0, seed=7))
+    a, b = runs
+    pd.testing.assert_frame_equal(a.timeseries, b.timeseries, check_exact=True)
+    pd.testing.assert_frame_equal(a.events, b.events, check_exact=True)
+    pd.testing.assert_frame_equal(a.peaks, b.peaks, check_exact=True)
+    pd.testing.assert_frame_equal(a.schedule, b.schedule, check_exact=True)
+    assert len(a.schedule) >= 2  # the planner ran and planned more than one slot

@@ -217,8 +217,12 @@ def single_thread_blas() -> None:
     hands them to its other threads, which then spin waiting for more work on the cores the other
     workers need: a two-target case took 0.35 s of CPU instead of 0.24 s, its planner 113 ms
     instead of 55 (benchmarks/README.md). The workers are the parallelism; BLAS's own threads only
-    compete with them. numpy and scipy each bring an OpenBLAS (scipy's serves ``scipy.linalg``
-    and numba's ``np.dot``); scipy's is loaded here so that both are limited."""
+    compete with them. The numbers do not change: the products' inner dimension is 3, and OpenBLAS
+    splits a product's outputs among its threads, not its sums (tested on a two-target case).
+    numpy and scipy each bring an OpenBLAS (scipy's serves ``scipy.linalg`` and the LAPACK calls
+    of compiled kernels, ``np.linalg.eigh``); scipy's is loaded here so that both are limited.
+    Dask's nanny already starts its workers with ``OPENBLAS_NUM_THREADS=1``; the local pool's
+    forked workers, and Dask workers started otherwise, get the limit here."""
     import scipy.linalg  # noqa: F401  (loads scipy's BLAS before the limit is set)
 
     threadpool_limits(1, user_api="blas")
