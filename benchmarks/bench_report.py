@@ -47,7 +47,7 @@ requirements:
 
 
 def main(n: int) -> None:
-    from gnbverify.execution.backends import default_workers
+    from gnbverify.cpus import default_workers
     from gnbverify.execution.harness import RunConfig, build, prepare
     from gnbverify.execution.store import RunFolder
     from gnbverify.reports import write_report

@@ -184,7 +184,8 @@ def cmd_run(args: argparse.Namespace, argv: list[str]) -> int:
     """``gnbverify run``: verify, write the report, print the verdict table."""
     from pathlib import Path
 
-    from .execution.backends import default_workers, parse_cluster
+    from .cpus import default_workers
+    from .execution.backends import parse_cluster
     from .execution.harness import RunConfig, execute, parse_shard, prepare
     from .reports import write_report
 

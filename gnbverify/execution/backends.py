@@ -27,7 +27,6 @@ from dataclasses import dataclass
 
 from ..config.errors import ConfigError
 from ..config.scenario import Scenario
-from ..cpus import default_workers
 from .plan import CaseSpec
 from .runner import CaseOutcome, CheckCall, work
 
@@ -259,4 +258,4 @@ def make_backend(*, workers: int, cluster: str | None, scheduler: str | None, ca
     return LocalBackend(workers, case_timeout=case_timeout, max_tries=max_tries)
 
 
-__all__ = ["DaskBackend", "Job", "LocalBackend", "default_workers", "make_backend", "parse_cluster"]
+__all__ = ["DaskBackend", "Job", "LocalBackend", "make_backend", "parse_cluster"]

@@ -32,12 +32,13 @@ from .. import exit_codes
 from ..checks.requirement import Requirement, load_requirements
 from ..config.errors import ConfigError, ErrorCollector, line_of, suggest
 from ..config.sweep import PROFILES, RUN_PROFILES, SENSITIVITY
+from ..cpus import default_workers
 from ..reports import write_report
 from ..reports.files import OutputError
 from ..verdicts import (ERROR, FAIL, INCOMPLETE, INCONCLUSIVE, MISSING_EVIDENCE, CaseMetric, Verdict, by_evidence,
                         decide, not_run)
 from ..verdicts.stats import containment_level
-from .backends import Job, default_workers, make_backend
+from .backends import Job, make_backend
 from .plan import case_count, case_scenario, case_spec, grid_points, make_case, mc_cases
 from .runner import CaseOutcome, CheckCall, warm_up
 from .scenarios import ScenarioSource, load_scenarios

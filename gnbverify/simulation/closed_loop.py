@@ -56,8 +56,9 @@ class LogField:
     ``unit`` is the column's unit suffix (a key of :data:`~gnbverify.simulation.result.SI_PER_UNIT`;
     the record holds SI, the column SI divided by the unit's size); ``components`` name the
     columns of a vector (``name_x_unit``...); ``labels`` turns integer codes into names;
-    ``categorical`` shows such a column as a categorical with every name of its enum, in code
-    order (whether or not the case met them); ``boolean`` makes a 0/1 column a bool.
+    ``categorical`` shows such a column as a categorical whose categories are every name of its
+    enum (:attr:`categories`), whether or not the case met them; ``boolean`` makes a 0/1 column a
+    bool.
     """
 
     name: str
@@ -67,6 +68,15 @@ class LogField:
     categorical: bool = False
     boolean: bool = False
     doc: str = ""
+
+    def __post_init__(self) -> None:
+        if self.categorical and not isinstance(self.labels, type):
+            raise ValueError(f"log field {self.name}: only a field labelled by an enum can be categorical")
+
+    @property
+    def categories(self) -> tuple[str, ...] | None:
+        """The categories of a ``categorical`` field's column: its enum's names, in declaration order."""
+        return tuple(m.name for m in self.labels) if self.categorical else None
 
     @property
     def size(self) -> int:
@@ -443,17 +453,16 @@ def timeseries_columns(rows: np.ndarray, n_wheels: int, target_names: list[str])
     """The log records as time-series columns, mechanically from :data:`LOG_FIELDS`: name -> a
     function giving the column (:class:`~gnbverify.simulation.result.TimeSeries` calls it when
     the column is first read). A label field gives its integer codes and their names
-    (:class:`~gnbverify.simulation.result.Labels`; target ``-1``, before the first slot, is ``""``),
-    (with every name of its enum as the categories where the field is ``categorical``), a
-    boolean field a bool array, the others their values in the column's unit."""
+    (:class:`~gnbverify.simulation.result.Labels`, with :attr:`LogField.categories`; target ``-1``,
+    before the first slot, is ``""``), a boolean field a bool array, the others their values in
+    the column's unit."""
     out: dict[str, Callable[[], Column]] = {}
     for f in LOG_FIELDS:
         names = column_names(f, n_wheels)
         if f.labels == "targets":
             out[names[0]] = partial(_label_column, rows, f.name, {-1: "", **dict(enumerate(target_names))})
         elif f.labels is not None:
-            out[names[0]] = partial(_label_column, rows, f.name, {int(m): m.name for m in f.labels},
-                                    tuple(m.name for m in f.labels) if f.categorical else None)
+            out[names[0]] = partial(_label_column, rows, f.name, {int(m): m.name for m in f.labels}, f.categories)
         elif f.boolean:
             out[names[0]] = partial(_boolean_column, rows, f.name)
         else:

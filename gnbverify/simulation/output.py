@@ -179,28 +179,31 @@ def _plain(x):
     return str(x)
 
 
-def _label_and_boolean_columns() -> tuple[set[str], set[str]]:
+def _label_and_boolean_columns() -> tuple[set[str], set[str], dict[str, tuple[str, ...]]]:
+    """The log's label columns, its boolean columns, and the categories of its categorical ones."""
     from .closed_loop import LOG_FIELDS, column_names
 
     labels = {column_names(f, 1)[0] for f in LOG_FIELDS if f.labels is not None}
     booleans = {column_names(f, 1)[0] for f in LOG_FIELDS if f.boolean}
-    return labels, booleans
+    categorical = {column_names(f, 1)[0]: f.categories for f in LOG_FIELDS if f.categorical}
+    return labels, booleans, categorical
 
 
 def read_timeseries(path: str | Path) -> pd.DataFrame:
     """A time-series table written by :func:`write_case` or kept by ``run --keep-timeseries``
     (Parquet, or CSV with the label columns read back as text, the flags as booleans and every
-    float exactly as written), with ``mode`` as the categorical column
-    :func:`~gnbverify.simulation.simulate` gives."""
+    float exactly as written), with the categorical columns (``mode``) as
+    :func:`~gnbverify.simulation.simulate` gives them."""
     path = Path(path)
+    labels, booleans, categorical = _label_and_boolean_columns()
     if path.suffix == ".parquet":
         ts = pd.read_parquet(path)
     else:
-        labels, booleans = _label_and_boolean_columns()
         header = pd.read_csv(path, nrows=0).columns
         ts = pd.read_csv(path, converters={c: str for c in labels if c in header},
                          dtype={c: bool for c in booleans if c in header}, float_precision="round_trip")
-    ts["mode"] = pd.Categorical(ts["mode"].astype(str), categories=MODES)
+    for column, categories in categorical.items():
+        ts[column] = pd.Categorical(ts[column].astype(str), categories=categories)
     return ts
 
 
