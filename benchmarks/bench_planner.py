@@ -14,7 +14,7 @@ spinning threads cost besides the wall time.
 
 from __future__ import annotations
 
-import sys
+import argparse
 import time
 from pathlib import Path
 
@@ -78,10 +78,8 @@ def main(n: int, blas_threads: int | None = None) -> None:
 
 
 if __name__ == "__main__":
-    args = sys.argv[1:]
-    threads = None
-    if "--blas-threads" in args:
-        k = args.index("--blas-threads")
-        threads = int(args[k + 1])
-        del args[k:k + 2]
-    main(int(args[0]) if args else 12, threads)
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("n", nargs="?", type=int, default=12, help="cases (default 12)")
+    parser.add_argument("--blas-threads", type=int, default=None, help="BLAS threads (default: BLAS's own)")
+    args = parser.parse_args()
+    main(args.n, args.blas_threads)

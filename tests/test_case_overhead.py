@@ -90,7 +90,8 @@ def test_a_worker_task_runs_blas_on_one_thread():
     """A worker runs its case with every BLAS library on one thread
     (:func:`gnbverify.execution.runner.single_thread_blas`): OpenBLAS's own threads would spin
     against the other workers. Checked in a fresh process (this checkout's package) that has
-    first given BLAS two threads, so that the test fails without the limit on any machine."""
+    first given BLAS two threads (which OpenBLAS accepts on one core too), so that the test fails
+    without the limit on any machine."""
     import json
     import subprocess
     import sys
@@ -116,6 +117,7 @@ print(json.dumps({"error": out.error, "before": before, "after": threads()}))
                          env={**os.environ, "PYTHONPATH": str(root)})
     assert res.returncode == 0, res.stderr
     got = json.loads(res.stdout.strip().splitlines()[-1])
+    assert got["before"], "threadpoolctl sees no BLAS library (too old for scipy-openblas?)"
     if 2 not in got["before"]:
         pytest.skip(f"this BLAS cannot be given two threads ({got['before']}): nothing to limit")
     assert got["error"] is None
@@ -124,11 +126,11 @@ print(json.dumps({"error": out.error, "before": before, "after": threads()}))
 
 def test_a_two_target_case_is_the_same_with_one_or_two_blas_threads():
     """The limit changes how BLAS splits a product among threads, and for the products a case
-    makes that changes no number: their inner dimension is 3 (the planner's ``(m, 3) @ (3, n)``
-    Sun angles, ``r @ u``), and OpenBLAS splits the outputs among threads, not the sums. A long
-    sum would differ in the last bits. So one two-target case (planner, closed loop, checks' inputs)
-    at two BLAS threads and at one: every logged number, event and slot identical. (``simulate``
-    and the Python API run without the limit; a worker with it.)"""
+    makes that changes no number: OpenBLAS splits the outputs among threads, not the sums, and the
+    one product large enough to be split (the planner's nutation series, ``(2113, 5) @ (5, 63)``)
+    sums 5 terms. A long sum would differ in the last bits. So one two-target case (planner,
+    closed loop, checks' inputs) at two BLAS threads and at one: every logged number, event and
+    slot identical. (``simulate`` and the Python API run without the limit; a worker with it.)"""
     from threadpoolctl import threadpool_limits
 
     from gnbverify.execution.scenarios import load_scenarios

@@ -213,12 +213,12 @@ def _kill_self() -> None:
 def single_thread_blas() -> None:
     """Run the BLAS libraries of this process on one thread, once per process.
 
-    A case's matrix products are small (``(m, 3) @ (3, n)`` in the planner at most), yet OpenBLAS
-    hands them to its other threads, which then spin waiting for more work on the cores the other
-    workers need: a two-target case took 0.35 s of CPU instead of 0.24 s, its planner 113 ms
-    instead of 55 (benchmarks/README.md). The workers are the parallelism; BLAS's own threads only
-    compete with them. The numbers do not change: the products' inner dimension is 3, and OpenBLAS
-    splits a product's outputs among its threads, not its sums (tested on a two-target case).
+    One product of a two-target case is large enough for OpenBLAS to split it among its threads
+    (the planner's IAU-1980 nutation, ``(2113, 5) @ (5, 63)``); the other threads then spin waiting
+    for more work, on the cores the other workers need: a two-target case took 0.35 s of CPU instead
+    of 0.24 s (benchmarks/README.md). The workers are the parallelism; BLAS's own threads only
+    compete with them. The numbers do not change: OpenBLAS splits a product's outputs among its
+    threads, not its sums (tested on a two-target case).
     numpy and scipy each bring an OpenBLAS (scipy's serves ``scipy.linalg`` and the LAPACK calls
     of compiled kernels, ``np.linalg.eigh``); scipy's is loaded here so that both are limited.
     Dask's nanny already starts its workers with ``OPENBLAS_NUM_THREADS=1``; the local pool's

@@ -70,7 +70,7 @@ class LogField:
     doc: str = ""
 
     def __post_init__(self) -> None:
-        if self.categorical and not isinstance(self.labels, type):
+        if self.categorical and not (isinstance(self.labels, type) and issubclass(self.labels, enum.Enum)):
             raise ValueError(f"log field {self.name}: only a field labelled by an enum can be categorical")
 
     @property
