@@ -78,8 +78,6 @@ def test_cached_unit_conversion_gives_the_same_scenario_and_errors(monkeypatch):
             units.to_si("3 m", "angle")
 
 
-
-
 def _blas_threads() -> list[int]:
     from threadpoolctl import threadpool_info
 

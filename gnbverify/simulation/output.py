@@ -179,7 +179,7 @@ def _plain(x):
     return str(x)
 
 
-def _label_and_boolean_columns() -> tuple[set[str], set[str], dict[str, tuple[str, ...]]]:
+def _column_kinds() -> tuple[set[str], set[str], dict[str, tuple[str, ...]]]:
     """The log's label columns, its boolean columns, and the categories of its categorical ones."""
     from .closed_loop import LOG_FIELDS, column_names
 
@@ -195,7 +195,7 @@ def read_timeseries(path: str | Path) -> pd.DataFrame:
     float exactly as written), with the categorical columns (``mode``) as
     :func:`~gnbverify.simulation.simulate` gives them."""
     path = Path(path)
-    labels, booleans, categorical = _label_and_boolean_columns()
+    labels, booleans, categorical = _column_kinds()
     if path.suffix == ".parquet":
         ts = pd.read_parquet(path)
     else:
